@@ -1,0 +1,78 @@
+/*
+ * Longitudinal dynamics of the hull + ballast-tank glider of Kostka and
+ * Jarzebowska (JTAM 62(4), 2024), Section 3. No FMI in here.
+ *
+ * Frames: inertial x horizontal, z down; body frame at the centre of buoyancy
+ * (CB), e1 forward, e3 down; pitch theta nose up positive.
+ *
+ * The state holds the body-frame momenta P = dT/dw of eq. (2.12) instead of
+ * the quasi-velocities w = (U, W, Q): since M w' + M' w = d(M w)/dt, the
+ * variable-mass equations become P' + G(w) P = Q*, and M' never has to be
+ * formed. w is recovered from P by a closed-form 3x3 solve.
+ */
+#ifndef GLIDER_PHYSICS_H
+#define GLIDER_PHYSICS_H
+
+enum GliderState {
+    STATE_X,          /* x of the CB, m */
+    STATE_Z,          /* z (depth) of the CB, m */
+    STATE_THETA,      /* pitch, rad */
+    STATE_P_U,        /* body momentum along e1 (dT/dU), kg m/s */
+    STATE_P_W,        /* body momentum along e3 (dT/dW), kg m/s */
+    STATE_H_Q,        /* angular momentum about the CB (dT/dQ), kg m^2/s */
+    STATE_TANK_MASS,  /* water in the tank, kg */
+    GLIDER_N_STATES
+};
+
+typedef struct {
+    double m_h, x_CB_h, z_CB_h, I_CM_h;                 /* hull (Table 1) */
+    double z_CB_tank, x_CB_tank_empty, x_CB_tank_full;  /* tank geometry */
+    double tank_capacity, pump_rate, pump_time_constant;
+    double g, v, rho;                                   /* environment */
+    double K_D0, K_D, K_alpha, K_M, K_Q;                /* hydrodynamics */
+} GliderParams;
+
+/* Everything that follows from one state and one ballast command. */
+typedef struct {
+    double M;                   /* total mass, eq. (3.1) */
+    double x_CB_tank;           /* tank water CM along e1 */
+    double x_CB_CM, z_CB_CM;    /* glider CM from the CB, eq. (3.3)_1 */
+    double I;                   /* pitch inertia about the CB, eq. (3.3)_2 */
+    double tank_mass_rate;      /* pump flow, kg/s */
+    double x_CB_tank_rate;      /* 4th quasi-velocity, d(x_CB_tank)/dt */
+    double U, W, Q;             /* quasi-velocities */
+    double speed, alpha;        /* eq. (3.5) */
+    double sin_theta, cos_theta;
+    double force_U, force_W, moment_Q;  /* Q* of eq. (3.4): gravity + buoyancy + hydrodynamics */
+} GliderPoint;
+
+/* Tank CM law: linear in the fill between the empty and full positions. */
+double glider_tank_x(const GliderParams *p, double tank_mass);
+
+/* Pump law: first-order approach to the command, limited to +-pump_rate. */
+double glider_pump_flow(const GliderParams *p, double tank_mass, double command);
+
+void glider_evaluate(const GliderParams *p, const double *state, double command, GliderPoint *out);
+
+/* dstate/dt; the signature fits the integrator's right-hand side. */
+void glider_derivatives(const GliderParams *p, const double *state, double command, double *dstate);
+
+/* Initial state from velocities: P = M w with the tank moving at the pump flow. */
+void glider_state_from_velocities(const GliderParams *p, double x, double z, double theta,
+                                  double U, double W, double Q, double tank_mass, double command,
+                                  double *state);
+
+/* Invariants in the inertial frame (for tests and users' checks). */
+typedef struct {
+    double momentum_x, momentum_z;  /* linear momentum */
+    double angular_momentum;        /* about the inertial origin, y component */
+    double mechanical_energy;       /* T + potential of weight and buoyancy */
+} GliderInvariants;
+
+void glider_invariants(const GliderParams *p, const double *state, const GliderPoint *pt,
+                       GliderInvariants *out);
+
+/* NULL when the parameters describe a glider we can simulate, else why not. */
+const char *glider_check_params(const GliderParams *p);
+
+#endif

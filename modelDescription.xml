@@ -1,0 +1,238 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="Glider"
+  guid="{5b0c2f6e-3c1a-4d7e-9a41-7f2e8d6b1c30}"
+  description="Longitudinal dynamics of an inertia-propelled underwater glider (Kostka and Jarzebowska, JTAM 62(4), 2024): variable-mass Boltzmann-Hamel equations, hull plus ballast tank"
+  generationTool="glider-fmu"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+
+  <CoSimulation
+    modelIdentifier="Glider"
+    canHandleVariableCommunicationStepSize="true"
+    canNotUseMemoryManagementFunctions="true">
+    <SourceFiles>
+      <File name="glider_physics.c"/>
+      <File name="ode_dopri5.c"/>
+      <File name="fmi2_glider.c"/>
+    </SourceFiles>
+  </CoSimulation>
+
+  <UnitDefinitions>
+    <Unit name="1"/>
+    <Unit name="J"/>
+    <Unit name="N"/>
+    <Unit name="kg"/>
+    <Unit name="kg.m/s"/>
+    <Unit name="kg.m2"/>
+    <Unit name="kg.m2/s"/>
+    <Unit name="kg.s/rad2"/>
+    <Unit name="kg/(m.rad)"/>
+    <Unit name="kg/(m.rad2)"/>
+    <Unit name="kg/m"/>
+    <Unit name="kg/m3"/>
+    <Unit name="kg/rad"/>
+    <Unit name="kg/s"/>
+    <Unit name="m"/>
+    <Unit name="m/s"/>
+    <Unit name="m/s2"/>
+    <Unit name="m3"/>
+    <Unit name="rad"/>
+    <Unit name="rad/s"/>
+    <Unit name="s"/>
+  </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusWarning" description="calls that returned fmi2Warning"/>
+    <Category name="logStatusDiscard" description="calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="calls that returned fmi2Error"/>
+    <Category name="logAll" description="every call and what the integrator did"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="2000" stepSize="1"/>
+
+  <ModelVariables>
+    <!-- 1 --> <ScalarVariable name="m_h" valueReference="0" causality="parameter" variability="fixed" description="mass of the hull (Table 1)">
+      <Real unit="kg" min="0" start="26.9"/>
+    </ScalarVariable>
+    <!-- 2 --> <ScalarVariable name="x_CB_h" valueReference="1" causality="parameter" variability="fixed" description="x of the hull centre of mass from the CB, forward positive (Table 1)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 3 --> <ScalarVariable name="z_CB_h" valueReference="2" causality="parameter" variability="fixed" description="z of the hull centre of mass from the CB, down positive (Table 1)">
+      <Real unit="m" start="0.1"/>
+    </ScalarVariable>
+    <!-- 4 --> <ScalarVariable name="I_CM_h" valueReference="3" causality="parameter" variability="fixed" description="pitch moment of inertia of the hull about its own centre of mass (Table 1)">
+      <Real unit="kg.m2" min="0" start="5.919"/>
+    </ScalarVariable>
+    <!-- 5 --> <ScalarVariable name="z_CB_tank" valueReference="4" causality="parameter" variability="fixed" description="z of the tank water's centre of mass from the CB, down positive (Table 1)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 6 --> <ScalarVariable name="x_CB_tank_empty" valueReference="5" causality="parameter" variability="fixed" description="x of the tank water's centre of mass as the fill goes to zero: the tank's aft (inlet) end">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 7 --> <ScalarVariable name="x_CB_tank_full" valueReference="6" causality="parameter" variability="fixed" description="x of the tank water's centre of mass when the tank is full; linear in the fill in between (prismatic tank filled along the hull axis)">
+      <Real unit="m" start="0.1"/>
+    </ScalarVariable>
+    <!-- 8 --> <ScalarVariable name="tank_capacity" valueReference="7" causality="parameter" variability="fixed" description="mass of water the full tank holds">
+      <Real unit="kg" min="0" start="2.5"/>
+    </ScalarVariable>
+    <!-- 9 --> <ScalarVariable name="pump_rate" valueReference="8" causality="parameter" variability="fixed" description="largest mass flow the pump moves, in or out">
+      <Real unit="kg/s" min="0" start="0.05"/>
+    </ScalarVariable>
+    <!-- 10 --> <ScalarVariable name="pump_time_constant" valueReference="9" causality="parameter" variability="fixed" description="time constant with which the tank approaches a nearby command (below the rate limit)">
+      <Real unit="s" min="0" start="2.0"/>
+    </ScalarVariable>
+    <!-- 11 --> <ScalarVariable name="g" valueReference="10" causality="parameter" variability="fixed" description="acceleration due to gravity (Table 1)">
+      <Real unit="m/s2" min="0" start="9.81"/>
+    </ScalarVariable>
+    <!-- 12 --> <ScalarVariable name="v" valueReference="11" causality="parameter" variability="fixed" description="displaced volume of the glider (Table 1)">
+      <Real unit="m3" min="0" start="0.0274"/>
+    </ScalarVariable>
+    <!-- 13 --> <ScalarVariable name="rho" valueReference="12" causality="parameter" variability="fixed" description="density of sea water (Table 1)">
+      <Real unit="kg/m3" min="0" start="1023.6"/>
+    </ScalarVariable>
+    <!-- 14 --> <ScalarVariable name="K_D0" valueReference="13" causality="parameter" variability="fixed" description="drag coefficient at zero angle of attack (Table 1)">
+      <Real unit="kg/m" start="7.19"/>
+    </ScalarVariable>
+    <!-- 15 --> <ScalarVariable name="K_D" valueReference="14" causality="parameter" variability="fixed" description="drag coefficient of the square of the angle of attack (Table 1)">
+      <Real unit="kg/(m.rad2)" start="386.29"/>
+    </ScalarVariable>
+    <!-- 16 --> <ScalarVariable name="K_alpha" valueReference="15" causality="parameter" variability="fixed" description="lift coefficient of the angle of attack (Table 1)">
+      <Real unit="kg/(m.rad)" start="440.99"/>
+    </ScalarVariable>
+    <!-- 17 --> <ScalarVariable name="K_M" valueReference="16" causality="parameter" variability="fixed" description="pitch moment coefficient of the angle of attack (Table 1)">
+      <Real unit="kg/rad" start="65.84"/>
+    </ScalarVariable>
+    <!-- 18 --> <ScalarVariable name="K_Q" valueReference="17" causality="parameter" variability="fixed" description="pitch damping coefficient of the pitch rate (Table 1)">
+      <Real unit="kg.s/rad2" start="205.64"/>
+    </ScalarVariable>
+    <!-- 19 --> <ScalarVariable name="x0" valueReference="18" causality="parameter" variability="fixed" description="initial x of the CB">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 20 --> <ScalarVariable name="z0" valueReference="19" causality="parameter" variability="fixed" description="initial z (depth) of the CB">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 21 --> <ScalarVariable name="theta0" valueReference="20" causality="parameter" variability="fixed" description="initial pitch, nose up positive (Section 4: pi/8)">
+      <Real unit="rad" start="0.39269908169872414"/>
+    </ScalarVariable>
+    <!-- 22 --> <ScalarVariable name="U0" valueReference="21" causality="parameter" variability="fixed" description="initial surge velocity along e1 (Section 4)">
+      <Real unit="m/s" start="0.5"/>
+    </ScalarVariable>
+    <!-- 23 --> <ScalarVariable name="W0" valueReference="22" causality="parameter" variability="fixed" description="initial heave velocity along e3 (Section 4)">
+      <Real unit="m/s" start="0.25"/>
+    </ScalarVariable>
+    <!-- 24 --> <ScalarVariable name="Q0" valueReference="23" causality="parameter" variability="fixed" description="initial pitch rate">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 25 --> <ScalarVariable name="tolerance" valueReference="24" causality="parameter" variability="fixed" description="relative (and absolute, in SI units) error tolerance of the internal Dormand-Prince 5(4) integrator">
+      <Real unit="1" min="0" max="0.1" start="1e-08"/>
+    </ScalarVariable>
+    <!-- 26 --> <ScalarVariable name="ballast_mass" valueReference="25" causality="input" variability="continuous" description="commanded water mass in the tank; the tank follows it at the pump rate; values outside [0, tank_capacity] are clamped with a warning">
+      <Real unit="kg" min="0" start="2.2"/>
+    </ScalarVariable>
+    <!-- 27 --> <ScalarVariable name="x" valueReference="26" causality="output" variability="continuous" initial="calculated" description="horizontal position of the CB">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 28 --> <ScalarVariable name="z" valueReference="27" causality="output" variability="continuous" initial="calculated" description="depth of the CB (z positive down)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 29 --> <ScalarVariable name="theta" valueReference="28" causality="output" variability="continuous" initial="calculated" description="pitch angle, nose up positive">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 30 --> <ScalarVariable name="U" valueReference="29" causality="output" variability="continuous" initial="calculated" description="surge velocity of the CB along e1">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 31 --> <ScalarVariable name="W" valueReference="30" causality="output" variability="continuous" initial="calculated" description="heave velocity of the CB along e3">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 32 --> <ScalarVariable name="Q" valueReference="31" causality="output" variability="continuous" initial="calculated" description="pitch rate">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 33 --> <ScalarVariable name="speed" valueReference="32" causality="output" variability="continuous" initial="calculated" description="speed of the CB through the water, V0 = sqrt(U^2 + W^2)">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 34 --> <ScalarVariable name="alpha" valueReference="33" causality="output" variability="continuous" initial="calculated" description="angle of attack atan2(W, U)">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 35 --> <ScalarVariable name="glide_path_angle" valueReference="34" causality="output" variability="continuous" initial="calculated" description="angle of the CB velocity above the horizontal, theta - alpha">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 36 --> <ScalarVariable name="tank_mass" valueReference="35" causality="output" variability="continuous" initial="calculated" description="mass of water actually in the tank">
+      <Real unit="kg"/>
+    </ScalarVariable>
+    <!-- 37 --> <ScalarVariable name="tank_mass_rate" valueReference="36" causality="output" variability="continuous" initial="calculated" description="pump flow into the tank">
+      <Real unit="kg/s"/>
+    </ScalarVariable>
+    <!-- 38 --> <ScalarVariable name="x_CB_tank" valueReference="37" causality="output" variability="continuous" initial="calculated" description="x of the tank water's centre of mass from the CB">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 39 --> <ScalarVariable name="x_CB_CM" valueReference="38" causality="output" variability="continuous" initial="calculated" description="x of the glider's centre of mass from the CB">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 40 --> <ScalarVariable name="z_CB_CM" valueReference="39" causality="output" variability="continuous" initial="calculated" description="z of the glider's centre of mass from the CB">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 41 --> <ScalarVariable name="net_buoyancy" valueReference="40" causality="output" variability="continuous" initial="calculated" description="buoyancy minus weight, (rho v - M) g: positive rises">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 42 --> <ScalarVariable name="momentum_x" valueReference="41" causality="output" variability="continuous" initial="calculated" description="x component of the inertial linear momentum">
+      <Real unit="kg.m/s"/>
+    </ScalarVariable>
+    <!-- 43 --> <ScalarVariable name="momentum_z" valueReference="42" causality="output" variability="continuous" initial="calculated" description="z component of the inertial linear momentum">
+      <Real unit="kg.m/s"/>
+    </ScalarVariable>
+    <!-- 44 --> <ScalarVariable name="angular_momentum" valueReference="43" causality="output" variability="continuous" initial="calculated" description="angular momentum about the inertial origin (about the y axis)">
+      <Real unit="kg.m2/s"/>
+    </ScalarVariable>
+    <!-- 45 --> <ScalarVariable name="mechanical_energy" valueReference="44" causality="output" variability="continuous" initial="calculated" description="kinetic energy plus the potential of weight and buoyancy (zero at the surface)">
+      <Real unit="J"/>
+    </ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+    </InitialUnknowns>
+  </ModelStructure>
+
+</fmiModelDescription>
