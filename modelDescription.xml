@@ -107,94 +107,100 @@
     <!-- 18 --> <ScalarVariable name="K_Q" valueReference="17" causality="parameter" variability="fixed" description="pitch damping coefficient of the pitch rate (Table 1)">
       <Real unit="kg.s/rad2" start="205.64"/>
     </ScalarVariable>
-    <!-- 19 --> <ScalarVariable name="x0" valueReference="18" causality="parameter" variability="fixed" description="initial x of the CB">
+    <!-- 19 --> <ScalarVariable name="added_mass_U" valueReference="18" causality="parameter" variability="fixed" description="added mass of the surrounding water in surge (not in the paper's model: 0 reproduces it)">
+      <Real unit="kg" min="0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 20 --> <ScalarVariable name="added_mass_W" valueReference="19" causality="parameter" variability="fixed" description="added mass of the surrounding water in heave (not in the paper's model: 0 reproduces it)">
+      <Real unit="kg" min="0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 21 --> <ScalarVariable name="added_inertia_Q" valueReference="20" causality="parameter" variability="fixed" description="added pitch inertia of the surrounding water (not in the paper's model: 0 reproduces it)">
+      <Real unit="kg.m2" min="0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 22 --> <ScalarVariable name="x0" valueReference="21" causality="parameter" variability="fixed" description="initial x of the CB">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- 20 --> <ScalarVariable name="z0" valueReference="19" causality="parameter" variability="fixed" description="initial z (depth) of the CB">
+    <!-- 23 --> <ScalarVariable name="z0" valueReference="22" causality="parameter" variability="fixed" description="initial z (depth) of the CB">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- 21 --> <ScalarVariable name="theta0" valueReference="20" causality="parameter" variability="fixed" description="initial pitch, nose up positive (Section 4: pi/8)">
+    <!-- 24 --> <ScalarVariable name="theta0" valueReference="23" causality="parameter" variability="fixed" description="initial pitch, nose up positive (Section 4: pi/8)">
       <Real unit="rad" start="0.39269908169872414"/>
     </ScalarVariable>
-    <!-- 22 --> <ScalarVariable name="U0" valueReference="21" causality="parameter" variability="fixed" description="initial surge velocity along e1 (Section 4)">
+    <!-- 25 --> <ScalarVariable name="U0" valueReference="24" causality="parameter" variability="fixed" description="initial surge velocity along e1 (Section 4)">
       <Real unit="m/s" start="0.5"/>
     </ScalarVariable>
-    <!-- 23 --> <ScalarVariable name="W0" valueReference="22" causality="parameter" variability="fixed" description="initial heave velocity along e3 (Section 4)">
+    <!-- 26 --> <ScalarVariable name="W0" valueReference="25" causality="parameter" variability="fixed" description="initial heave velocity along e3 (Section 4)">
       <Real unit="m/s" start="0.25"/>
     </ScalarVariable>
-    <!-- 24 --> <ScalarVariable name="Q0" valueReference="23" causality="parameter" variability="fixed" description="initial pitch rate">
+    <!-- 27 --> <ScalarVariable name="Q0" valueReference="26" causality="parameter" variability="fixed" description="initial pitch rate">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- 25 --> <ScalarVariable name="tolerance" valueReference="24" causality="parameter" variability="fixed" description="relative (and absolute, in SI units) error tolerance of the internal Dormand-Prince 5(4) integrator">
+    <!-- 28 --> <ScalarVariable name="tolerance" valueReference="27" causality="parameter" variability="fixed" description="relative (and absolute, in SI units) error tolerance of the internal Dormand-Prince 5(4) integrator">
       <Real unit="1" min="0" max="0.1" start="1e-08"/>
     </ScalarVariable>
-    <!-- 26 --> <ScalarVariable name="ballast_mass" valueReference="25" causality="input" variability="continuous" description="commanded water mass in the tank; the tank follows it at the pump rate; values outside [0, tank_capacity] are clamped with a warning">
+    <!-- 29 --> <ScalarVariable name="ballast_mass" valueReference="28" causality="input" variability="continuous" description="commanded water mass in the tank; the tank follows it at the pump rate; values outside [0, tank_capacity] are clamped with a warning">
       <Real unit="kg" min="0" start="2.2"/>
     </ScalarVariable>
-    <!-- 27 --> <ScalarVariable name="x" valueReference="26" causality="output" variability="continuous" initial="calculated" description="horizontal position of the CB">
+    <!-- 30 --> <ScalarVariable name="x" valueReference="29" causality="output" variability="continuous" initial="calculated" description="horizontal position of the CB">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 28 --> <ScalarVariable name="z" valueReference="27" causality="output" variability="continuous" initial="calculated" description="depth of the CB (z positive down)">
+    <!-- 31 --> <ScalarVariable name="z" valueReference="30" causality="output" variability="continuous" initial="calculated" description="depth of the CB (z positive down)">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 29 --> <ScalarVariable name="theta" valueReference="28" causality="output" variability="continuous" initial="calculated" description="pitch angle, nose up positive">
+    <!-- 32 --> <ScalarVariable name="theta" valueReference="31" causality="output" variability="continuous" initial="calculated" description="pitch angle, nose up positive">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 30 --> <ScalarVariable name="U" valueReference="29" causality="output" variability="continuous" initial="calculated" description="surge velocity of the CB along e1">
+    <!-- 33 --> <ScalarVariable name="U" valueReference="32" causality="output" variability="continuous" initial="calculated" description="surge velocity of the CB along e1">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 31 --> <ScalarVariable name="W" valueReference="30" causality="output" variability="continuous" initial="calculated" description="heave velocity of the CB along e3">
+    <!-- 34 --> <ScalarVariable name="W" valueReference="33" causality="output" variability="continuous" initial="calculated" description="heave velocity of the CB along e3">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 32 --> <ScalarVariable name="Q" valueReference="31" causality="output" variability="continuous" initial="calculated" description="pitch rate">
+    <!-- 35 --> <ScalarVariable name="Q" valueReference="34" causality="output" variability="continuous" initial="calculated" description="pitch rate">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 33 --> <ScalarVariable name="speed" valueReference="32" causality="output" variability="continuous" initial="calculated" description="speed of the CB through the water, V0 = sqrt(U^2 + W^2)">
+    <!-- 36 --> <ScalarVariable name="speed" valueReference="35" causality="output" variability="continuous" initial="calculated" description="speed of the CB through the water, V0 = sqrt(U^2 + W^2)">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 34 --> <ScalarVariable name="alpha" valueReference="33" causality="output" variability="continuous" initial="calculated" description="angle of attack atan2(W, U)">
+    <!-- 37 --> <ScalarVariable name="alpha" valueReference="36" causality="output" variability="continuous" initial="calculated" description="angle of attack atan2(W, U)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 35 --> <ScalarVariable name="glide_path_angle" valueReference="34" causality="output" variability="continuous" initial="calculated" description="angle of the CB velocity above the horizontal, theta - alpha">
+    <!-- 38 --> <ScalarVariable name="glide_path_angle" valueReference="37" causality="output" variability="continuous" initial="calculated" description="angle of the CB velocity above the horizontal, theta - alpha">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 36 --> <ScalarVariable name="tank_mass" valueReference="35" causality="output" variability="continuous" initial="calculated" description="mass of water actually in the tank">
+    <!-- 39 --> <ScalarVariable name="tank_mass" valueReference="38" causality="output" variability="continuous" initial="calculated" description="mass of water actually in the tank">
       <Real unit="kg"/>
     </ScalarVariable>
-    <!-- 37 --> <ScalarVariable name="tank_mass_rate" valueReference="36" causality="output" variability="continuous" initial="calculated" description="pump flow into the tank">
+    <!-- 40 --> <ScalarVariable name="tank_mass_rate" valueReference="39" causality="output" variability="continuous" initial="calculated" description="pump flow into the tank">
       <Real unit="kg/s"/>
     </ScalarVariable>
-    <!-- 38 --> <ScalarVariable name="x_CB_tank" valueReference="37" causality="output" variability="continuous" initial="calculated" description="x of the tank water's centre of mass from the CB">
+    <!-- 41 --> <ScalarVariable name="x_CB_tank" valueReference="40" causality="output" variability="continuous" initial="calculated" description="x of the tank water's centre of mass from the CB">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 39 --> <ScalarVariable name="x_CB_CM" valueReference="38" causality="output" variability="continuous" initial="calculated" description="x of the glider's centre of mass from the CB">
+    <!-- 42 --> <ScalarVariable name="x_CB_CM" valueReference="41" causality="output" variability="continuous" initial="calculated" description="x of the glider's centre of mass from the CB">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 40 --> <ScalarVariable name="z_CB_CM" valueReference="39" causality="output" variability="continuous" initial="calculated" description="z of the glider's centre of mass from the CB">
+    <!-- 43 --> <ScalarVariable name="z_CB_CM" valueReference="42" causality="output" variability="continuous" initial="calculated" description="z of the glider's centre of mass from the CB">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 41 --> <ScalarVariable name="net_buoyancy" valueReference="40" causality="output" variability="continuous" initial="calculated" description="buoyancy minus weight, (rho v - M) g: positive rises">
+    <!-- 44 --> <ScalarVariable name="net_buoyancy" valueReference="43" causality="output" variability="continuous" initial="calculated" description="buoyancy minus weight, (rho v - M) g: positive rises">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 42 --> <ScalarVariable name="momentum_x" valueReference="41" causality="output" variability="continuous" initial="calculated" description="x component of the inertial linear momentum">
+    <!-- 45 --> <ScalarVariable name="momentum_x" valueReference="44" causality="output" variability="continuous" initial="calculated" description="x component of the inertial linear momentum">
       <Real unit="kg.m/s"/>
     </ScalarVariable>
-    <!-- 43 --> <ScalarVariable name="momentum_z" valueReference="42" causality="output" variability="continuous" initial="calculated" description="z component of the inertial linear momentum">
+    <!-- 46 --> <ScalarVariable name="momentum_z" valueReference="45" causality="output" variability="continuous" initial="calculated" description="z component of the inertial linear momentum">
       <Real unit="kg.m/s"/>
     </ScalarVariable>
-    <!-- 44 --> <ScalarVariable name="angular_momentum" valueReference="43" causality="output" variability="continuous" initial="calculated" description="angular momentum about the inertial origin (about the y axis)">
+    <!-- 47 --> <ScalarVariable name="angular_momentum" valueReference="46" causality="output" variability="continuous" initial="calculated" description="angular momentum about the inertial origin (about the y axis)">
       <Real unit="kg.m2/s"/>
     </ScalarVariable>
-    <!-- 45 --> <ScalarVariable name="mechanical_energy" valueReference="44" causality="output" variability="continuous" initial="calculated" description="kinetic energy plus the potential of weight and buoyancy (zero at the surface)">
+    <!-- 48 --> <ScalarVariable name="mechanical_energy" valueReference="47" causality="output" variability="continuous" initial="calculated" description="kinetic energy plus the potential of weight and buoyancy (zero at the surface)">
       <Real unit="J"/>
     </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
@@ -211,11 +217,11 @@
       <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
@@ -232,6 +238,9 @@
       <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
     </InitialUnknowns>
   </ModelStructure>
 

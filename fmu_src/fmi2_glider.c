@@ -110,6 +110,9 @@ static void params_from_values(Instance *inst) {
     p->K_alpha = v[VR_K_alpha];
     p->K_M = v[VR_K_M];
     p->K_Q = v[VR_K_Q];
+    p->added_mass_U = v[VR_added_mass_U];
+    p->added_mass_W = v[VR_added_mass_W];
+    p->added_inertia_Q = v[VR_added_inertia_Q];
 }
 
 static void compute_outputs(Instance *inst) {

@@ -29,20 +29,23 @@ static void mass_properties(const GliderParams *p, double tank_mass, double comm
 
 /*
  * w = (U, W, Q) from P = A w + b xdot_t, with A the upper 3x3 block of the
- * mass matrix of eq. (3.3)_4 and b = (m_t, 0, m_t z_t) its tank column.
- * Rows 1-2 give U and W in terms of Q; row 3 then has the pivot
- * I - M |r_CM|^2, the inertia about the glider's own CM, which stays positive.
+ * mass matrix of eq. (3.3)_4 (plus the added mass of the water on the
+ * diagonal, zero in the paper) and b = (m_t, 0, m_t z_t) its tank column.
+ * Rows 1-2 give U and W in terms of Q; row 3 then has a pivot that is the
+ * inertia about the glider's own CM when there is no added mass, so positive.
  */
 static void velocities_from_momenta(const GliderParams *p, const double *s, GliderPoint *o) {
     double m_t = s[STATE_TANK_MASS];
     double M = o->M, xc = o->x_CB_CM, zc = o->z_CB_CM;
+    double m_U = M + p->added_mass_U, m_W = M + p->added_mass_W;
     double p1 = s[STATE_P_U] - m_t * o->x_CB_tank_rate;
     double p2 = s[STATE_P_W];
     double p3 = s[STATE_H_Q] - m_t * p->z_CB_tank * o->x_CB_tank_rate;
-    double I_cm = o->I - M * (xc * xc + zc * zc);
-    o->Q = (p3 - zc * p1 + xc * p2) / I_cm;
-    o->U = p1 / M - zc * o->Q;
-    o->W = p2 / M + xc * o->Q;
+    double Mz = M * zc, Mx = M * xc;
+    double pivot = o->I + p->added_inertia_Q - Mz * Mz / m_U - Mx * Mx / m_W;
+    o->Q = (p3 - Mz * p1 / m_U + Mx * p2 / m_W) / pivot;
+    o->U = (p1 - Mz * o->Q) / m_U;
+    o->W = (p2 + Mx * o->Q) / m_W;
 }
 
 /* External generalized forces Q*, eq. (3.4), in the body frame about the CB. */
@@ -100,9 +103,10 @@ void glider_state_from_velocities(const GliderParams *p, double x, double z, dou
     s[STATE_X] = x;
     s[STATE_Z] = z;
     s[STATE_THETA] = theta;
-    s[STATE_P_U] = o.M * U + o.M * o.z_CB_CM * Q + tank_mass * xdot_t;
-    s[STATE_P_W] = o.M * W - o.M * o.x_CB_CM * Q;
-    s[STATE_H_Q] = o.M * o.z_CB_CM * U - o.M * o.x_CB_CM * W + o.I * Q + tank_mass * p->z_CB_tank * xdot_t;
+    s[STATE_P_U] = (o.M + p->added_mass_U) * U + o.M * o.z_CB_CM * Q + tank_mass * xdot_t;
+    s[STATE_P_W] = (o.M + p->added_mass_W) * W - o.M * o.x_CB_CM * Q;
+    s[STATE_H_Q] = o.M * o.z_CB_CM * U - o.M * o.x_CB_CM * W + (o.I + p->added_inertia_Q) * Q
+                 + tank_mass * p->z_CB_tank * xdot_t;
     s[STATE_TANK_MASS] = tank_mass;
 }
 
@@ -117,7 +121,8 @@ void glider_invariants(const GliderParams *p, const double *s, const GliderPoint
     out->angular_momentum = s[STATE_H_Q] + z * out->momentum_x - x * out->momentum_z;
     /* T = w^T M w / 2 with w = (U, W, Q, xdot_t) and M of eq. (3.3)_4. */
     double U = o->U, W = o->W, Q = o->Q, xt = o->x_CB_tank_rate;
-    double T = 0.5 * (o->M * (U * U + W * W) + o->I * Q * Q + m_t * xt * xt)
+    double T = 0.5 * ((o->M + p->added_mass_U) * U * U + (o->M + p->added_mass_W) * W * W
+                      + (o->I + p->added_inertia_Q) * Q * Q + m_t * xt * xt)
              + o->M * o->z_CB_CM * U * Q - o->M * o->x_CB_CM * W * Q
              + m_t * U * xt + m_t * p->z_CB_tank * Q * xt;
     double z_cm = z - o->x_CB_CM * st + o->z_CB_CM * ct;  /* inertial depth of the CM */
@@ -127,7 +132,8 @@ void glider_invariants(const GliderParams *p, const double *s, const GliderPoint
 const char *glider_check_params(const GliderParams *p) {
     const double all[] = {p->m_h, p->x_CB_h, p->z_CB_h, p->I_CM_h, p->z_CB_tank, p->x_CB_tank_empty,
                           p->x_CB_tank_full, p->tank_capacity, p->pump_rate, p->pump_time_constant,
-                          p->g, p->v, p->rho, p->K_D0, p->K_D, p->K_alpha, p->K_M, p->K_Q};
+                          p->g, p->v, p->rho, p->K_D0, p->K_D, p->K_alpha, p->K_M, p->K_Q,
+                          p->added_mass_U, p->added_mass_W, p->added_inertia_Q};
     for (unsigned i = 0; i < sizeof all / sizeof all[0]; i++)
         if (!isfinite(all[i])) return "every parameter must be a finite number";
     if (!(p->m_h > 0.0)) return "the hull mass m_h must be positive";
@@ -138,5 +144,7 @@ const char *glider_check_params(const GliderParams *p) {
     if (!(p->tank_capacity > 0.0)) return "tank_capacity must be positive";
     if (!(p->pump_rate > 0.0)) return "pump_rate must be positive";
     if (!(p->pump_time_constant > 0.0)) return "pump_time_constant must be positive";
+    if (!(p->added_mass_U >= 0.0 && p->added_mass_W >= 0.0 && p->added_inertia_Q >= 0.0))
+        return "added masses and added inertia must not be negative";
     return 0;
 }

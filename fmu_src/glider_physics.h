@@ -30,6 +30,7 @@ typedef struct {
     double tank_capacity, pump_rate, pump_time_constant;
     double g, v, rho;                                   /* environment */
     double K_D0, K_D, K_alpha, K_M, K_Q;                /* hydrodynamics */
+    double added_mass_U, added_mass_W, added_inertia_Q; /* not in the paper: 0 by default */
 } GliderParams;
 
 /* Everything that follows from one state and one ballast command. */

@@ -1,0 +1,91 @@
+"""Fly the glider FMU through fmpy's FMI 2.0 co-simulation interface.
+
+The loop is written out (rather than fmpy.simulate_fmu) because a mission
+schedule may be closed-loop: it reads the FMU's outputs at each communication
+point and sets the ballast command from them.
+"""
+
+import atexit
+import functools
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract
+from fmpy.fmi2 import FMU2Slave
+
+from .fmu import DEFAULT_FMU, model_description, require_fmu
+
+
+class FlightError(RuntimeError):
+    """The FMU refused a value or a step."""
+
+
+@functools.lru_cache(maxsize=8)
+def _unzipped(fmu_path, mtime):
+    folder = extract(fmu_path)
+    atexit.register(shutil.rmtree, folder, ignore_errors=True)
+    return folder
+
+
+def unzipped(fmu=DEFAULT_FMU):
+    """Extract the FMU once per process and build (cached by modification time)."""
+    fmu = require_fmu(fmu)
+    if Path(fmu).is_dir():
+        return str(fmu)
+    return _unzipped(str(fmu), Path(fmu).stat().st_mtime_ns)
+
+
+def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, logger=None):
+    """Fly from start_time to stop_time with communication step `step`.
+
+    schedule(t, outputs) -> ballast command in kg, where outputs is a dict of the
+    FMU's outputs at time t (empty before the first step is taken: the initial
+    command is schedule(start_time, initial outputs)).
+    Returns a numpy structured array with time, ballast_mass and every output.
+    """
+    if not (stop_time > start_time):
+        raise ValueError(f"stop time {stop_time} must be after the start time {start_time}")
+    if not (step > 0 and math.isfinite(step)):
+        raise ValueError(f"the communication step must be positive (got {step})")
+    md = model_description(Path(unzipped(fmu)) / "modelDescription.xml")
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    out_vrs = [vrs[n] for n in outputs]
+    params = dict(params or {})
+    unknown = sorted(set(params) - set(vrs))
+    if unknown:
+        raise ValueError(f"unknown parameter(s): {', '.join(unknown)}")
+
+    n_steps = int(round((stop_time - start_time) / step))
+    if not math.isclose(start_time + n_steps * step, stop_time, rel_tol=1e-9, abs_tol=1e-9):
+        raise ValueError(f"the stop time {stop_time} is not a whole number of steps of {step} s")
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped(fmu),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
+    rows = np.zeros(n_steps + 1, dtype=[("time", float), ("ballast_mass", float)] + [(n, float) for n in outputs])
+    try:
+        slave.instantiate(loggingOn=False, callbacks=None if logger is None else logger)
+        slave.setupExperiment(startTime=start_time, stopTime=stop_time)
+        slave.enterInitializationMode()
+        if params:
+            slave.setReal([vrs[n] for n in params], [float(v) for v in params.values()])
+        current = dict(zip(outputs, slave.getReal(out_vrs)))
+        command = float(schedule(start_time, current))
+        slave.setReal([vrs["ballast_mass"]], [command])
+        slave.exitInitializationMode()
+        for i in range(n_steps + 1):
+            t = start_time + i * step
+            current = dict(zip(outputs, slave.getReal(out_vrs)))
+            rows[i] = (t, command, *current.values())
+            if i == n_steps:
+                break
+            command = float(schedule(t, current))
+            slave.setReal([vrs["ballast_mass"]], [command])
+            slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        slave.terminate()
+    except Exception as error:  # fmpy raises plain Exceptions for fmi2Error
+        raise FlightError(f"the FMU stopped the flight: {error}") from error
+    finally:
+        slave.freeInstance()
+    return rows

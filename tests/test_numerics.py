@@ -1,0 +1,50 @@
+"""The trajectory is the model's, not the integrator's or the master's."""
+
+import numpy as np
+
+from harness import fly
+
+
+def staircase(t, outputs):
+    """Ballast steps at multiples of 100 s, so that every communication grid below samples it alike."""
+    return 2.2 if (t // 100) % 4 < 2 else 0.56
+
+
+def position_error(run, reference, every=1):
+    return max(np.max(np.abs(run["x"][::every] - reference["x"])), np.max(np.abs(run["z"][::every] - reference["z"])))
+
+
+def test_error_converges_as_the_tolerance_shrinks(fmu):
+    reference = fly(staircase, 1000, 100.0, dict(tolerance=1e-13), fmu)
+
+    def error(tol):
+        return position_error(fly(staircase, 1000, 100.0, dict(tolerance=tol), fmu), reference)
+
+    # Halving the tolerance ten times, 1e-6 down to about 1e-9, gains two orders of magnitude.
+    halvings = [error(1e-6 * 0.5 ** k) for k in range(11)]
+    assert halvings[-1] < halvings[0] / 100, halvings
+    # By decades the error falls every time, as tol^p with p near the 5/6 that error-per-step
+    # control of a 5th-order method gives, and stays within a fixed multiple of the tolerance.
+    decades = 10.0 ** -np.arange(5, 12)
+    errors = np.array([error(tol) for tol in decades])
+    assert np.all(np.diff(errors) < 0), errors
+    slope = np.polyfit(np.log(decades), np.log(errors), 1)[0]
+    assert 0.6 < slope < 1.2, (slope, errors)
+    assert np.all(errors < 1000 * decades), errors / decades  # metres over 1000 s of flight
+
+
+def test_communication_steps_from_10_ms_to_100_s_agree(fmu):
+    runs = {h: fly(staircase, 1000, h, fmu=fmu) for h in (0.01, 1.0, 100.0)}
+    coarse = runs[100.0]
+    for h, run in runs.items():
+        every = int(round(100.0 / h))
+        assert position_error(run, coarse, every) < 2e-5, h
+        for name in ("theta", "speed", "tank_mass"):
+            assert np.max(np.abs(run[name][::every] - coarse[name])) < 1e-7, (h, name)
+
+
+def test_a_single_long_communication_step_works(fmu):
+    one_step = fly(lambda t, o: 2.2, 1000, 1000.0, fmu=fmu)
+    fine = fly(lambda t, o: 2.2, 1000, 1.0, fmu=fmu)
+    assert abs(one_step["x"][-1] - fine["x"][-1]) < 2e-5
+    assert abs(one_step["z"][-1] - fine["z"][-1]) < 2e-5
