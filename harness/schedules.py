@@ -44,6 +44,10 @@ class PaperSchedule:
         phase -= self.climb_hold
         return self.light + (self.heavy - self.light) * phase / self.ramp
 
+    def describe(self):
+        return dict(kind="paper", heavy=self.heavy, light=self.light, dive_hold=self.dive_hold,
+                    climb_hold=self.climb_hold, ramp=self.ramp, period=self.period)
+
     def corners(self, stop_time):
         """(time, mass) at every corner of the schedule up to stop_time, for a CSV input."""
         points = []
@@ -56,3 +60,96 @@ class PaperSchedule:
             t += self.period
         points.append((stop_time, self(stop_time)))
         return sorted(set(points))
+
+
+class DepthSchedule:
+    """Closed loop, as a real glider flies: dive heavy to target_depth, pump to light,
+    climb to surface_depth, pump to heavy, for `cycles` dive-climb cycles.
+
+    It reads the FMU's depth output z at each communication point, so it is
+    stateful: use a fresh instance for each flight.
+    """
+
+    def __init__(self, target_depth=30.0, surface_depth=5.0, cycles=3, heavy=HEAVY, light=LIGHT):
+        if not (target_depth > surface_depth):
+            raise ValueError(f"target depth {target_depth} m must be deeper than the surface depth {surface_depth} m")
+        if int(cycles) != cycles or cycles < 1:
+            raise ValueError(f"cycles must be a positive whole number (got {cycles})")
+        self.target_depth = float(target_depth)
+        self.surface_depth = float(surface_depth)
+        self.cycles = int(cycles)
+        self.heavy = float(heavy)
+        self.light = float(light)
+        self.diving = True
+        self.completed = 0
+
+    @property
+    def finished(self):
+        return self.completed >= self.cycles
+
+    def __call__(self, t, outputs):
+        z = outputs.get("z", 0.0)
+        if self.diving and z >= self.target_depth:
+            self.diving = False
+        elif not self.diving and z <= self.surface_depth and not self.finished:
+            self.completed += 1
+            self.diving = not self.finished
+        return self.heavy if self.diving else self.light
+
+    def done(self, t, outputs):
+        return self.finished
+
+    def describe(self):
+        return dict(kind="depth", target_depth=self.target_depth, surface_depth=self.surface_depth,
+                    cycles=self.cycles, heavy=self.heavy, light=self.light)
+
+
+class CsvSchedule:
+    """A user's schedule: rows of (time, ballast_mass), linear in between, held after the last row.
+
+    Two rows with the same time make a step.
+    """
+
+    def __init__(self, path, capacity=None):
+        self.path = str(path)
+        try:
+            with open(path, newline="") as f:
+                rows = [row for row in csv.reader(f) if row and not row[0].lstrip().startswith("#")]
+        except OSError as error:
+            raise ValueError(f"cannot read the schedule {path}: {error.strerror}") from None
+        if not rows or [c.strip() for c in rows[0]] != ["time", "ballast_mass"]:
+            raise ValueError(f"{path}: the first line must be the header 'time,ballast_mass'")
+        times, masses = [], []
+        for number, row in enumerate(rows[1:], start=2):
+            if len(row) != 2:
+                raise ValueError(f"{path}, row {number}: expected 2 columns, got {len(row)}")
+            try:
+                t, m = float(row[0]), float(row[1])
+            except ValueError:
+                raise ValueError(f"{path}, row {number}: not a number: {','.join(row)}") from None
+            if not (math.isfinite(t) and math.isfinite(m)):
+                raise ValueError(f"{path}, row {number}: time and ballast_mass must be finite (got {t}, {m})")
+            if m < 0 or (capacity is not None and m > capacity):
+                raise ValueError(f"{path}, row {number}: ballast_mass {m} kg is outside [0, {capacity}] kg")
+            if times and t < times[-1]:
+                raise ValueError(f"{path}, row {number}: time {t} goes backwards")
+            times.append(t)
+            masses.append(m)
+        if not times:
+            raise ValueError(f"{path}: no rows after the header")
+        self.times = np.array(times)
+        self.masses = np.array(masses)
+
+    def __call__(self, t, outputs=None):
+        # times[i-1] <= t < times[i]; at a repeated time this takes the later row.
+        i = int(np.searchsorted(self.times, t, side="right"))
+        if i == 0:
+            return float(self.masses[0])
+        if i == len(self.times):
+            return float(self.masses[-1])
+        t0, t1 = self.times[i - 1], self.times[i]
+        m0, m1 = self.masses[i - 1], self.masses[i]
+        return float(m0 + (m1 - m0) * (t - t0) / (t1 - t0))
+
+    def describe(self):
+        return dict(kind="csv", path=self.path, rows=len(self.times))

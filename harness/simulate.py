@@ -37,12 +37,13 @@ def unzipped(fmu=DEFAULT_FMU):
     return _unzipped(str(fmu), Path(fmu).stat().st_mtime_ns)
 
 
-def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, logger=None):
+def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, stop_when=None):
     """Fly from start_time to stop_time with communication step `step`.
 
     schedule(t, outputs) -> ballast command in kg, where outputs is a dict of the
     FMU's outputs at time t (empty before the first step is taken: the initial
     command is schedule(start_time, initial outputs)).
+    stop_when(t, outputs) -> bool ends the flight early (a mission that is done).
     Returns a numpy structured array with time, ballast_mass and every output.
     """
     if not (stop_time > start_time):
@@ -65,7 +66,7 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
     rows = np.zeros(n_steps + 1, dtype=[("time", float), ("ballast_mass", float)] + [(n, float) for n in outputs])
     try:
-        slave.instantiate(loggingOn=False, callbacks=None if logger is None else logger)
+        slave.instantiate(loggingOn=False)
         slave.setupExperiment(startTime=start_time, stopTime=stop_time)
         slave.enterInitializationMode()
         if params:
@@ -77,10 +78,11 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
         for i in range(n_steps + 1):
             t = start_time + i * step
             current = dict(zip(outputs, slave.getReal(out_vrs)))
+            command = float(schedule(t, current))  # held from t to t + step
             rows[i] = (t, command, *current.values())
-            if i == n_steps:
+            if i == n_steps or (stop_when is not None and stop_when(t, current)):
+                rows = rows[:i + 1]
                 break
-            command = float(schedule(t, current))
             slave.setReal([vrs["ballast_mass"]], [command])
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         slave.terminate()
