@@ -8,9 +8,26 @@
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
+  <ModelExchange
+    modelIdentifier="Glider"
+    completedIntegratorStepNotNeeded="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    canNotUseMemoryManagementFunctions="true">
+    <SourceFiles>
+      <File name="glider_physics.c"/>
+      <File name="ode_dopri5.c"/>
+      <File name="fmi2_glider.c"/>
+    </SourceFiles>
+  </ModelExchange>
+
   <CoSimulation
     modelIdentifier="Glider"
     canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="true"
+    maxOutputDerivativeOrder="0"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
     canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="glider_physics.c"/>
@@ -23,6 +40,7 @@
     <Unit name="1"/>
     <Unit name="J"/>
     <Unit name="N"/>
+    <Unit name="N.m"/>
     <Unit name="kg"/>
     <Unit name="kg.m/s"/>
     <Unit name="kg.m2"/>
@@ -156,7 +174,7 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 35 --> <ScalarVariable name="Q" valueReference="34" causality="output" variability="continuous" initial="calculated" description="pitch rate">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" derivative="32"/>
     </ScalarVariable>
     <!-- 36 --> <ScalarVariable name="speed" valueReference="35" causality="output" variability="continuous" initial="calculated" description="speed of the CB through the water, V0 = sqrt(U^2 + W^2)">
       <Real unit="m/s"/>
@@ -171,7 +189,7 @@
       <Real unit="kg"/>
     </ScalarVariable>
     <!-- 40 --> <ScalarVariable name="tank_mass_rate" valueReference="39" causality="output" variability="continuous" initial="calculated" description="pump flow into the tank">
-      <Real unit="kg/s"/>
+      <Real unit="kg/s" derivative="39"/>
     </ScalarVariable>
     <!-- 41 --> <ScalarVariable name="x_CB_tank" valueReference="40" causality="output" variability="continuous" initial="calculated" description="x of the tank water's centre of mass from the CB">
       <Real unit="m"/>
@@ -197,6 +215,33 @@
     <!-- 48 --> <ScalarVariable name="mechanical_energy" valueReference="47" causality="output" variability="continuous" initial="calculated" description="kinetic energy plus the potential of weight and buoyancy (zero at the surface)">
       <Real unit="J"/>
     </ScalarVariable>
+    <!-- 49 --> <ScalarVariable name="x_rate" valueReference="48" causality="output" variability="continuous" initial="calculated" description="horizontal velocity of the CB, dx/dt">
+      <Real unit="m/s" derivative="30"/>
+    </ScalarVariable>
+    <!-- 50 --> <ScalarVariable name="z_rate" valueReference="49" causality="output" variability="continuous" initial="calculated" description="vertical velocity of the CB, dz/dt (positive down)">
+      <Real unit="m/s" derivative="31"/>
+    </ScalarVariable>
+    <!-- 51 --> <ScalarVariable name="momentum_U" valueReference="50" causality="local" variability="continuous" initial="calculated" description="body-frame momentum along e1, dT/dU (a continuous state)">
+      <Real unit="kg.m/s"/>
+    </ScalarVariable>
+    <!-- 52 --> <ScalarVariable name="momentum_W" valueReference="51" causality="local" variability="continuous" initial="calculated" description="body-frame momentum along e3, dT/dW (a continuous state)">
+      <Real unit="kg.m/s"/>
+    </ScalarVariable>
+    <!-- 53 --> <ScalarVariable name="angular_momentum_CB" valueReference="52" causality="local" variability="continuous" initial="calculated" description="angular momentum about the CB, dT/dQ (a continuous state)">
+      <Real unit="kg.m2/s"/>
+    </ScalarVariable>
+    <!-- 54 --> <ScalarVariable name="der_momentum_U" valueReference="53" causality="local" variability="continuous" initial="calculated" description="time derivative of momentum_U">
+      <Real unit="N" derivative="51"/>
+    </ScalarVariable>
+    <!-- 55 --> <ScalarVariable name="der_momentum_W" valueReference="54" causality="local" variability="continuous" initial="calculated" description="time derivative of momentum_W">
+      <Real unit="N" derivative="52"/>
+    </ScalarVariable>
+    <!-- 56 --> <ScalarVariable name="der_angular_momentum_CB" valueReference="55" causality="local" variability="continuous" initial="calculated" description="time derivative of angular_momentum_CB">
+      <Real unit="N.m" derivative="53"/>
+    </ScalarVariable>
+    <!-- 57 --> <ScalarVariable name="max_integrator_steps" valueReference="56" causality="parameter" variability="fixed" description="most integrator steps one fmi2DoStep may take (about 0.5 s of flight each); a longer step ends with fmi2Discard so that no call can hang">
+      <Real unit="1" min="1" max="1e9" start="2000000.0"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -220,7 +265,18 @@
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="35"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="40"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="30"/>
       <Unknown index="31"/>
@@ -241,6 +297,14 @@
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
     </InitialUnknowns>
   </ModelStructure>
 

@@ -1,10 +1,12 @@
 /*
- * FMI 2.0 co-simulation interface of the glider. Every entry point checks the
- * instance, the call sequence and its arguments before it touches anything;
- * a rejected call logs why, returns fmi2Error and leaves the instance as it was.
+ * FMI 2.0 interface of the glider, co-simulation and model exchange. Every
+ * entry point checks the instance, the call sequence and its arguments before
+ * it touches anything; a rejected call logs why, returns fmi2Error and leaves
+ * the instance as it was, so a master may go on where the standard allows it.
  */
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,41 +16,64 @@
 #include "ode_dopri5.h"
 #include "variable_table.h"
 
+/* Compile-time check: modelDescription.xml and glider_physics.h agree on the continuous states. */
+typedef char model_description_has_the_physics_states[(N_MODEL_STATES == GLIDER_N_STATES) ? 1 : -1];
+
 /* Instance states as bits, so that each entry point names the states it accepts. */
 typedef enum {
     MODE_INSTANTIATED = 1 << 0,
     MODE_INITIALIZATION = 1 << 1,
-    MODE_STEP_COMPLETE = 1 << 2,
-    MODE_STEP_FAILED = 1 << 3,  /* a doStep returned fmi2Discard */
-    MODE_TERMINATED = 1 << 4,
-    MODE_ERROR = 1 << 5
+    MODE_STEP_COMPLETE = 1 << 2,   /* CS */
+    MODE_STEP_FAILED = 1 << 3,     /* CS: a doStep returned fmi2Discard */
+    MODE_EVENT = 1 << 4,           /* ME */
+    MODE_CONTINUOUS_TIME = 1 << 5, /* ME */
+    MODE_TERMINATED = 1 << 6
 } Mode;
 
-#define ANY_MODE (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED | MODE_ERROR)
-#define AFTER_INIT (MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+#define ANY_MODE 0x7F
+#define AFTER_INIT (MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
+#define SETTABLE (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_EVENT | MODE_CONTINUOUS_TIME)
 
 enum { LOG_WARNING = 1 << 0, LOG_DISCARD = 1 << 1, LOG_ERROR = 1 << 2, LOG_ALL = 1 << 3 };
 static const char *const LOG_CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};
 #define N_LOG_CATEGORIES 4
 
-/* Bound on integrator steps per doStep, so that no call can hang (about a minute of work). */
-#define MAX_STEPS_PER_DO_STEP 100000000L
+static const fmi2ValueReference STATE_VRS[GLIDER_N_STATES] = MODEL_STATE_VRS;
+static const fmi2ValueReference DERIVATIVE_VRS[GLIDER_N_STATES] = MODEL_DERIVATIVE_VRS;
 
+/* Everything that fmi2GetFMUstate saves: the simulation, and nothing of the host's. */
 typedef struct {
     double values[N_VARIABLES];      /* every variable, indexed by value reference */
     double state[GLIDER_N_STATES];
-    GliderParams params;
     OdeSolver solver;
     double time;
     double stop_time;
-    int stop_time_defined;
     double experiment_tolerance;     /* from fmi2SetupExperiment, 0 if not given */
+    double command_rate;             /* d(ballast_mass)/dt from fmi2SetRealInputDerivatives */
+    double command_time;             /* when ballast_mass was set: the ramp starts there */
+    int stop_time_defined;
+    int outputs_stale;               /* values[] of outputs need recomputing */
     Mode mode;
+} Core;
+
+typedef struct SavedState {
+    uint64_t magic;
+    struct SavedState *next;         /* the instance's list of live states */
+    Core core;
+} SavedState;
+
+typedef struct {
+    Core core;
+    GliderParams params;             /* derived from core.values */
+    fmi2Type type;
     unsigned log_mask;               /* which categories reach the logger */
     char *instance_name;
     fmi2CallbackLogger logger;
     fmi2ComponentEnvironment environment;
+    SavedState *saved;               /* states handed out by fmi2GetFMUstate */
 } Instance;
+
+#define STATE_MAGIC 0x474c494445525331ull /* "GLIDERS1" */
 
 /* ------------------------------------------------------------------ logging */
 
@@ -74,11 +99,24 @@ static void log_message(const Instance *inst, fmi2Status status, unsigned catego
 
 #define LOG_ERROR_MSG(inst, ...) log_message(inst, fmi2Error, LOG_ERROR, __VA_ARGS__)
 
-/* Reject a call made in a state that does not allow it. */
+static const char *mode_name(Mode mode) {
+    switch (mode) {
+        case MODE_INSTANTIATED: return "instantiated";
+        case MODE_INITIALIZATION: return "initialization mode";
+        case MODE_STEP_COMPLETE: return "step complete";
+        case MODE_STEP_FAILED: return "step failed";
+        case MODE_EVENT: return "event mode";
+        case MODE_CONTINUOUS_TIME: return "continuous-time mode";
+        case MODE_TERMINATED: return "terminated";
+    }
+    return "unknown";
+}
+
+/* Reject a call made in a state, or by an interface type, that does not allow it. */
 static int bad_call(Instance *inst, const char *function, unsigned allowed) {
-    if (!inst) return 1;
-    if (inst->mode & allowed) return 0;
-    LOG_ERROR_MSG(inst, "%s: illegal call sequence (not allowed in the instance's current state)", function);
+    if (inst->core.mode & allowed) return 0;
+    LOG_ERROR_MSG(inst, "%s: illegal call sequence: not allowed when the %s instance is in %s", function,
+                  inst->type == fmi2CoSimulation ? "co-simulation" : "model-exchange", mode_name(inst->core.mode));
     return 1;
 }
 
@@ -87,10 +125,28 @@ static int bad_call(Instance *inst, const char *function, unsigned allowed) {
     if (!inst) return fmi2Error;                            \
     if (bad_call(inst, function, allowed)) return fmi2Error;
 
+#define CS_ONLY(function)                                                                        \
+    if (inst->type != fmi2CoSimulation) {                                                        \
+        LOG_ERROR_MSG(inst, "%s: only for co-simulation instances", function);                  \
+        return fmi2Error;                                                                        \
+    }
+
+#define ME_ONLY(function)                                                                        \
+    if (inst->type != fmi2ModelExchange) {                                                       \
+        LOG_ERROR_MSG(inst, "%s: only for model-exchange instances", function);                  \
+        return fmi2Error;                                                                        \
+    }
+
+#define NOT_NULL(function, pointer, count)                                                       \
+    if ((count) > 0 && !(pointer)) {                                                             \
+        LOG_ERROR_MSG(inst, "%s: %s is NULL", function, #pointer);                               \
+        return fmi2Error;                                                                        \
+    }
+
 /* ------------------------------------------------------------------ model glue */
 
 static void params_from_values(Instance *inst) {
-    const double *v = inst->values;
+    const double *v = inst->core.values;
     GliderParams *p = &inst->params;
     p->m_h = v[VR_m_h];
     p->x_CB_h = v[VR_x_CB_h];
@@ -115,24 +171,40 @@ static void params_from_values(Instance *inst) {
     p->added_inertia_Q = v[VR_added_inertia_Q];
 }
 
+/* Clamp a ballast command into [0, capacity]; 1 if it had to be clamped. */
+static int clamp_command(double capacity, double *command) {
+    if (*command < 0.0) { *command = 0.0; return 1; }
+    if (capacity > 0.0 && *command > capacity) { *command = capacity; return 1; }
+    return 0;
+}
+
+/* The command at time t: the value set, plus the ramp set by fmi2SetRealInputDerivatives. */
+static double command_at(const Instance *inst, double t) {
+    double command = inst->core.values[VR_ballast_mass] + inst->core.command_rate * (t - inst->core.command_time);
+    clamp_command(inst->params.tank_capacity, &command);
+    return command;
+}
+
 static void compute_outputs(Instance *inst) {
+    Core *k = &inst->core;
     GliderPoint pt;
     GliderInvariants inv;
-    double *v = inst->values;
-    const double *s = inst->state;
-    glider_evaluate(&inst->params, s, v[VR_ballast_mass], &pt);
+    double ds[GLIDER_N_STATES];
+    double *v = k->values;
+    const double *s = k->state;
+    double command = command_at(inst, k->time);
+    glider_evaluate(&inst->params, s, command, &pt);
     glider_invariants(&inst->params, s, &pt, &inv);
-    v[VR_x] = s[STATE_X];
-    v[VR_z] = s[STATE_Z];
-    v[VR_theta] = s[STATE_THETA];
+    glider_derivatives(&inst->params, s, command, ds);
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        v[STATE_VRS[i]] = s[i];
+        v[DERIVATIVE_VRS[i]] = ds[i];
+    }
     v[VR_U] = pt.U;
     v[VR_W] = pt.W;
-    v[VR_Q] = pt.Q;
     v[VR_speed] = pt.speed;
     v[VR_alpha] = pt.alpha;
     v[VR_glide_path_angle] = s[STATE_THETA] - pt.alpha;
-    v[VR_tank_mass] = s[STATE_TANK_MASS];
-    v[VR_tank_mass_rate] = pt.tank_mass_rate;
     v[VR_x_CB_tank] = pt.x_CB_tank;
     v[VR_x_CB_CM] = pt.x_CB_CM;
     v[VR_z_CB_CM] = pt.z_CB_CM;
@@ -141,39 +213,30 @@ static void compute_outputs(Instance *inst) {
     v[VR_momentum_z] = inv.momentum_z;
     v[VR_angular_momentum] = inv.angular_momentum;
     v[VR_mechanical_energy] = inv.mechanical_energy;
-}
-
-/* Clamp a ballast command into [0, capacity]; 1 if it had to be clamped. */
-static int clamp_command(Instance *inst, double *command) {
-    double capacity = inst->values[VR_tank_capacity];
-    if (*command < 0.0) { *command = 0.0; return 1; }
-    if (capacity > 0.0 && *command > capacity) { *command = capacity; return 1; }
-    return 0;
+    k->outputs_stale = 0;
 }
 
 /* The initial state: the tank holds the commanded mass, velocities from U0, W0, Q0. */
 static void initial_state(Instance *inst) {
-    const double *v = inst->values;
+    const double *v = inst->core.values;
     params_from_values(inst);
+    double command = v[VR_ballast_mass];
+    clamp_command(inst->params.tank_capacity, &command);
     glider_state_from_velocities(&inst->params, v[VR_x0], v[VR_z0], v[VR_theta0], v[VR_U0], v[VR_W0],
-                                 v[VR_Q0], v[VR_ballast_mass], v[VR_ballast_mass], inst->state);
+                                 v[VR_Q0], command, command, inst->core.state);
+    inst->core.outputs_stale = 1;
 }
 
 static void rhs(void *context, double t, const double *y, double *dydt) {
-    (void)t;  /* the command is held over a communication step */
     const Instance *inst = (const Instance *)context;
-    glider_derivatives(&inst->params, y, inst->values[VR_ballast_mass], dydt);
+    glider_derivatives(&inst->params, y, command_at(inst, t), dydt);
 }
 
 static void reset_instance(Instance *inst) {
-    for (int i = 0; i < N_VARIABLES; i++) inst->values[i] = VARIABLES[i].start;
-    memset(inst->state, 0, sizeof inst->state);
-    inst->time = 0.0;
-    inst->stop_time = 0.0;
-    inst->stop_time_defined = 0;
-    inst->experiment_tolerance = 0.0;
-    inst->mode = MODE_INSTANTIATED;
-    params_from_values(inst);
+    Core *k = &inst->core;
+    memset(k, 0, sizeof *k);
+    for (int i = 0; i < N_VARIABLES; i++) k->values[i] = VARIABLES[i].start;
+    k->mode = MODE_INSTANTIATED;
     initial_state(inst);
     compute_outputs(inst);
 }
@@ -187,10 +250,7 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[]) {
     ENTER("fmi2SetDebugLogging", ANY_MODE)
-    if (nCategories > 0 && !categories) {
-        LOG_ERROR_MSG(inst, "fmi2SetDebugLogging: categories is NULL but nCategories is %zu", nCategories);
-        return fmi2Error;
-    }
+    NOT_NULL("fmi2SetDebugLogging", categories, nCategories)
     unsigned mask = 0;
     if (nCategories == 0) {
         mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
@@ -201,7 +261,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
             for (int k = 0; k < N_LOG_CATEGORIES; k++)
                 if (categories[i] && strcmp(categories[i], LOG_CATEGORIES[k]) == 0) found = k;
             if (found < 0) {
-                LOG_ERROR_MSG(inst, "fmi2SetDebugLogging: unknown log category \"%s\"",
+                LOG_ERROR_MSG(inst, "fmi2SetDebugLogging: unknown log category \"%.64s\"",
                               categories[i] ? categories[i] : "(null)");
                 return fmi2Error;
             }
@@ -226,12 +286,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (logger) {                                                             \
             char text_[256];                                                      \
             snprintf(text_, sizeof text_, __VA_ARGS__);                           \
-            logger(env, name, fmi2Error, "logStatusError", text_);               \
+            logger(env, name, fmi2Error, "logStatusError", text_);                \
         }                                                                         \
         return NULL;                                                              \
     } while (0)
     if (!instanceName || !instanceName[0]) FAIL_INSTANTIATE("fmi2Instantiate: instanceName must be a non-empty string");
-    if (fmuType != fmi2CoSimulation) FAIL_INSTANTIATE("fmi2Instantiate: this FMU implements co-simulation only");
+    if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange)
+        FAIL_INSTANTIATE("fmi2Instantiate: unknown fmuType %d", (int)fmuType);
     if (!fmuGUID || strcmp(fmuGUID, MODEL_GUID) != 0)
         FAIL_INSTANTIATE("fmi2Instantiate: the GUID does not match this FMU's modelDescription.xml (%s)", MODEL_GUID);
     Instance *inst = (Instance *)calloc(1, sizeof(Instance));
@@ -241,8 +302,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         free(inst);
         FAIL_INSTANTIATE("fmi2Instantiate: out of memory");
     }
-    strcpy(inst->instance_name, instanceName);
 #undef FAIL_INSTANTIATE
+    strcpy(inst->instance_name, instanceName);
+    inst->type = fmuType;
     inst->logger = logger;
     inst->environment = env;
     inst->log_mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
@@ -253,6 +315,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 void fmi2FreeInstance(fmi2Component c) {
     Instance *inst = (Instance *)c;
     if (!inst) return;
+    for (SavedState *s = inst->saved, *next; s; s = next) {
+        next = s->next;
+        s->magic = 0;
+        free(s);
+    }
     free(inst->instance_name);
     free(inst);
 }
@@ -272,21 +339,24 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
         LOG_ERROR_MSG(inst, "fmi2SetupExperiment: tolerance must be in (0, 0.1] (got %g)", tolerance);
         return fmi2Error;
     }
-    inst->time = startTime;
-    inst->stop_time_defined = stopTimeDefined ? 1 : 0;
-    inst->stop_time = stopTime;
-    inst->experiment_tolerance = toleranceDefined ? tolerance : 0.0;
+    Core *k = &inst->core;
+    k->time = startTime;
+    k->command_time = startTime;
+    k->stop_time_defined = stopTimeDefined ? 1 : 0;
+    k->stop_time = stopTime;
+    k->experiment_tolerance = toleranceDefined ? tolerance : 0.0;
     return fmi2OK;
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     ENTER("fmi2EnterInitializationMode", MODE_INSTANTIATED)
-    inst->mode = MODE_INITIALIZATION;
+    inst->core.mode = MODE_INITIALIZATION;
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     ENTER("fmi2ExitInitializationMode", MODE_INITIALIZATION)
+    Core *k = &inst->core;
     params_from_values(inst);
     const char *problem = glider_check_params(&inst->params);
     if (problem) {
@@ -294,45 +364,37 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         return fmi2Error;  /* still in initialization mode: the master may fix it */
     }
     fmi2Status status = fmi2OK;
-    double command = inst->values[VR_ballast_mass];
-    if (clamp_command(inst, &command)) {
+    double command = k->values[VR_ballast_mass];
+    if (clamp_command(inst->params.tank_capacity, &command)) {
         log_message(inst, fmi2Warning, LOG_WARNING,
                     "fmi2ExitInitializationMode: ballast_mass %g kg is outside [0, tank_capacity = %g kg]; clamped to %g kg",
-                    inst->values[VR_ballast_mass], inst->values[VR_tank_capacity], command);
-        inst->values[VR_ballast_mass] = command;
+                    k->values[VR_ballast_mass], inst->params.tank_capacity, command);
+        k->values[VR_ballast_mass] = command;
         status = fmi2Warning;
     }
-    double rtol = inst->experiment_tolerance > 0.0 ? inst->experiment_tolerance : inst->values[VR_tolerance];
-    ode_init(&inst->solver, GLIDER_N_STATES, rtol, rtol);
+    double rtol = k->experiment_tolerance > 0.0 ? k->experiment_tolerance : k->values[VR_tolerance];
+    ode_init(&k->solver, GLIDER_N_STATES, rtol, rtol);
     initial_state(inst);
-    compute_outputs(inst);
-    inst->mode = MODE_STEP_COMPLETE;
-    log_message(inst, fmi2OK, LOG_ALL, "initialized at t = %g s with tolerance %g", inst->time, rtol);
+    k->mode = inst->type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
+    log_message(inst, fmi2OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
     return status;
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
-    ENTER("fmi2Terminate", MODE_STEP_COMPLETE | MODE_STEP_FAILED)
-    inst->mode = MODE_TERMINATED;
+    ENTER("fmi2Terminate", MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_EVENT | MODE_CONTINUOUS_TIME)
+    inst->core.mode = MODE_TERMINATED;
     return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c) {
     ENTER("fmi2Reset", ANY_MODE)
-    unsigned mask = inst->log_mask;
-    reset_instance(inst);
-    inst->log_mask = mask;
+    reset_instance(inst);  /* log settings and saved FMU states stay */
     return fmi2OK;
 }
 
 /* ------------------------------------------------------------------ getters and setters */
 
-static int check_vr_array(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr,
-                          const void *values) {
-    if (nvr > 0 && (!vr || !values)) {
-        LOG_ERROR_MSG(inst, "%s: vr or value is NULL with nvr = %zu", function, nvr);
-        return 1;
-    }
+static int check_vrs(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr) {
     for (size_t i = 0; i < nvr; i++) {
         if (vr[i] >= N_VARIABLES) {
             LOG_ERROR_MSG(inst, "%s: unknown value reference %u", function, (unsigned)vr[i]);
@@ -343,35 +405,35 @@ static int check_vr_array(Instance *inst, const char *function, const fmi2ValueR
 }
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
-    ENTER("fmi2GetReal", MODE_INITIALIZATION | AFTER_INIT | MODE_ERROR)
-    if (check_vr_array(inst, "fmi2GetReal", vr, nvr, value)) return fmi2Error;
-    if (inst->mode == MODE_INITIALIZATION) {
-        /* Outputs follow the parameters and inputs set so far. */
-        initial_state(inst);
-        compute_outputs(inst);
-    }
-    for (size_t i = 0; i < nvr; i++) value[i] = inst->values[vr[i]];
+    ENTER("fmi2GetReal", MODE_INITIALIZATION | AFTER_INIT)
+    NOT_NULL("fmi2GetReal", vr, nvr)
+    NOT_NULL("fmi2GetReal", value, nvr)
+    if (check_vrs(inst, "fmi2GetReal", vr, nvr)) return fmi2Error;
+    if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);  /* follow the values set so far */
+    if (inst->core.outputs_stale) compute_outputs(inst);
+    for (size_t i = 0; i < nvr; i++) value[i] = inst->core.values[vr[i]];
     return fmi2OK;
 }
 
-/* Whether variable vr may be set in the instance's current state. */
+/* Why variable vr may not be set now, or NULL if it may. */
 static const char *why_not_settable(const Instance *inst, fmi2ValueReference vr) {
     const VariableInfo *info = &VARIABLES[vr];
-    if (info->causality == CAUSALITY_OUTPUT || info->causality == CAUSALITY_CALCULATEDPARAMETER ||
-        info->variability == VARIABILITY_CONSTANT)
+    Mode mode = inst->core.mode;
+    if (info->causality != CAUSALITY_PARAMETER && info->causality != CAUSALITY_INPUT)
         return "it is not an input or a parameter";
-    if (inst->mode & (MODE_INSTANTIATED | MODE_INITIALIZATION)) return NULL;
-    if (inst->mode == MODE_STEP_COMPLETE) {
-        if (info->causality == CAUSALITY_INPUT) return NULL;
-        if (info->variability == VARIABILITY_TUNABLE) return NULL;
-        return "it is a fixed parameter and the FMU is initialized";
-    }
-    return "the instance is not in a state that accepts values";
+    if (info->variability == VARIABILITY_CONSTANT) return "it is a constant";
+    if (mode & (MODE_INSTANTIATED | MODE_INITIALIZATION)) return NULL;
+    if (info->causality == CAUSALITY_INPUT) return NULL;
+    if (info->variability == VARIABILITY_TUNABLE && (mode & (MODE_STEP_COMPLETE | MODE_EVENT))) return NULL;
+    return "it is a fixed parameter and the instance is initialized";
 }
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
-    ENTER("fmi2SetReal", MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE)
-    if (check_vr_array(inst, "fmi2SetReal", vr, nvr, value)) return fmi2Error;
+    ENTER("fmi2SetReal", SETTABLE)
+    NOT_NULL("fmi2SetReal", vr, nvr)
+    NOT_NULL("fmi2SetReal", value, nvr)
+    if (check_vrs(inst, "fmi2SetReal", vr, nvr)) return fmi2Error;
+    Core *k = &inst->core;
     /* Check every value first, so that a rejected call changes nothing. */
     for (size_t i = 0; i < nvr; i++) {
         const VariableInfo *info = &VARIABLES[vr[i]];
@@ -394,26 +456,29 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     fmi2Status status = fmi2OK;
     for (size_t i = 0; i < nvr; i++) {
         double x = value[i];
-        if (vr[i] == VR_ballast_mass && clamp_command(inst, &x)) {
-            log_message(inst, fmi2Warning, LOG_WARNING,
-                        "fmi2SetReal: ballast_mass %g kg is outside [0, tank_capacity = %g kg]; clamped to %g kg",
-                        value[i], inst->values[VR_tank_capacity], x);
-            status = fmi2Warning;
+        if (vr[i] == VR_ballast_mass) {
+            if (clamp_command(k->values[VR_tank_capacity], &x)) {
+                log_message(inst, fmi2Warning, LOG_WARNING,
+                            "fmi2SetReal: ballast_mass %g kg is outside [0, tank_capacity = %g kg]; clamped to %g kg",
+                            value[i], k->values[VR_tank_capacity], x);
+                status = fmi2Warning;
+            }
+            k->command_rate = 0.0;  /* a new value starts a new staircase step, or a new ramp */
+            k->command_time = k->time;
         }
-        inst->values[vr[i]] = x;
+        k->values[vr[i]] = x;
     }
+    k->outputs_stale = 1;
     return status;
 }
 
-static fmi2Status no_variables_of_type(Instance *inst, const char *function, size_t nvr, const void *vr,
-                                       const void *value) {
+static fmi2Status no_variables_of_type(Instance *inst, const char *function, size_t nvr,
+                                       const fmi2ValueReference *vr, const void *value) {
+    NOT_NULL(function, vr, nvr)
+    NOT_NULL(function, value, nvr)
     if (nvr == 0) return fmi2OK;
-    if (!vr || !value) {
-        LOG_ERROR_MSG(inst, "%s: vr or value is NULL with nvr = %zu", function, nvr);
-        return fmi2Error;
-    }
     LOG_ERROR_MSG(inst, "%s: value reference %u is not a variable of this type (the model has only Real variables)",
-                  function, (unsigned)((const fmi2ValueReference *)vr)[0]);
+                  function, (unsigned)vr[0]);
     return fmi2Error;
 }
 
@@ -423,93 +488,270 @@ static fmi2Status no_variables_of_type(Instance *inst, const char *function, siz
         return no_variables_of_type(inst, #function, nvr, vr, value);                                 \
     }
 
-NO_VARIABLES_OF_TYPE(fmi2GetInteger, MODE_INITIALIZATION | AFTER_INIT | MODE_ERROR, fmi2Integer *)
-NO_VARIABLES_OF_TYPE(fmi2GetBoolean, MODE_INITIALIZATION | AFTER_INIT | MODE_ERROR, fmi2Boolean *)
-NO_VARIABLES_OF_TYPE(fmi2GetString, MODE_INITIALIZATION | AFTER_INIT | MODE_ERROR, fmi2String *)
-NO_VARIABLES_OF_TYPE(fmi2SetInteger, MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE, const fmi2Integer *)
-NO_VARIABLES_OF_TYPE(fmi2SetBoolean, MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE, const fmi2Boolean *)
-NO_VARIABLES_OF_TYPE(fmi2SetString, MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE, const fmi2String *)
+NO_VARIABLES_OF_TYPE(fmi2GetInteger, MODE_INITIALIZATION | AFTER_INIT, fmi2Integer *)
+NO_VARIABLES_OF_TYPE(fmi2GetBoolean, MODE_INITIALIZATION | AFTER_INIT, fmi2Boolean *)
+NO_VARIABLES_OF_TYPE(fmi2GetString, MODE_INITIALIZATION | AFTER_INIT, fmi2String *)
+NO_VARIABLES_OF_TYPE(fmi2SetInteger, SETTABLE, const fmi2Integer *)
+NO_VARIABLES_OF_TYPE(fmi2SetBoolean, SETTABLE, const fmi2Boolean *)
+NO_VARIABLES_OF_TYPE(fmi2SetString, SETTABLE, const fmi2String *)
+
+/* ------------------------------------------------------------------ FMU state */
+
+static SavedState **find_saved(Instance *inst, const SavedState *state) {
+    for (SavedState **link = &inst->saved; *link; link = &(*link)->next)
+        if (*link == state) return link;
+    return NULL;
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    ENTER("fmi2GetFMUstate", ANY_MODE)
+    NOT_NULL("fmi2GetFMUstate", FMUstate, 1)
+    SavedState *s = (SavedState *)*FMUstate;
+    if (s) {  /* the standard lets the host pass a state to overwrite */
+        if (!find_saved(inst, s)) {
+            LOG_ERROR_MSG(inst, "fmi2GetFMUstate: *FMUstate is not a state of this instance (pass NULL for a new one)");
+            return fmi2Error;
+        }
+    } else {
+        s = (SavedState *)calloc(1, sizeof *s);
+        if (!s) {
+            LOG_ERROR_MSG(inst, "fmi2GetFMUstate: out of memory");
+            return fmi2Error;
+        }
+        s->magic = STATE_MAGIC;
+        s->next = inst->saved;
+        inst->saved = s;
+    }
+    s->core = inst->core;
+    *FMUstate = s;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
+    ENTER("fmi2SetFMUstate", ANY_MODE)
+    SavedState *s = (SavedState *)FMUstate;
+    if (!s || !find_saved(inst, s)) {
+        LOG_ERROR_MSG(inst, "fmi2SetFMUstate: FMUstate is not a live state of this instance");
+        return fmi2Error;
+    }
+    inst->core = s->core;
+    params_from_values(inst);
+    return fmi2OK;
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    ENTER("fmi2FreeFMUstate", ANY_MODE)
+    NOT_NULL("fmi2FreeFMUstate", FMUstate, 1)
+    if (!*FMUstate) return fmi2OK;  /* freeing nothing is allowed */
+    SavedState **link = find_saved(inst, (SavedState *)*FMUstate);
+    if (!link) {
+        LOG_ERROR_MSG(inst, "fmi2FreeFMUstate: FMUstate is not a live state of this instance");
+        return fmi2Error;
+    }
+    SavedState *s = *link;
+    *link = s->next;
+    s->magic = 0;
+    free(s);
+    *FMUstate = NULL;
+    return fmi2OK;
+}
+
+/* Serialized form: magic, GUID, the size of Core, then Core's bytes (for this build of the FMU). */
+typedef struct {
+    uint64_t magic;
+    char guid[40];
+    uint64_t core_size;
+} SerialHeader;
+
+#define SERIAL_SIZE (sizeof(SerialHeader) + sizeof(Core))
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
+    ENTER("fmi2SerializedFMUstateSize", ANY_MODE)
+    NOT_NULL("fmi2SerializedFMUstateSize", size, 1)
+    if (!FMUstate || !find_saved(inst, (SavedState *)FMUstate)) {
+        LOG_ERROR_MSG(inst, "fmi2SerializedFMUstateSize: FMUstate is not a live state of this instance");
+        return fmi2Error;
+    }
+    *size = SERIAL_SIZE;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
+    ENTER("fmi2SerializeFMUstate", ANY_MODE)
+    NOT_NULL("fmi2SerializeFMUstate", serializedState, 1)
+    SavedState *s = (SavedState *)FMUstate;
+    if (!s || !find_saved(inst, s)) {
+        LOG_ERROR_MSG(inst, "fmi2SerializeFMUstate: FMUstate is not a live state of this instance");
+        return fmi2Error;
+    }
+    if (size < SERIAL_SIZE) {
+        LOG_ERROR_MSG(inst, "fmi2SerializeFMUstate: the buffer holds %zu bytes, %zu are needed", size, SERIAL_SIZE);
+        return fmi2Error;
+    }
+    SerialHeader header;
+    memset(&header, 0, sizeof header);
+    header.magic = STATE_MAGIC;
+    strncpy(header.guid, MODEL_GUID, sizeof header.guid - 1);
+    header.core_size = sizeof(Core);
+    memcpy(serializedState, &header, sizeof header);
+    memcpy(serializedState + sizeof header, &s->core, sizeof(Core));
+    return fmi2OK;
+}
+
+static const char *invalid_core(const Instance *inst, const Core *k) {
+    const unsigned allowed_modes = inst->type == fmi2CoSimulation
+        ? (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+        : (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED);
+    unsigned mode = (unsigned)k->mode;
+    if (!(mode & allowed_modes) || (mode & (mode - 1))) return "its instance state is not one of this interface type";
+    if (k->solver.dim != 0 && k->solver.dim != GLIDER_N_STATES) return "its integrator is not this model's";
+    for (int i = 0; i < N_VARIABLES; i++)
+        if (!isfinite(k->values[i])) return "it holds a non-finite value";
+    for (int i = 0; i < GLIDER_N_STATES; i++)
+        if (!isfinite(k->state[i])) return "it holds a non-finite state";
+    if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate)) return "it holds a non-finite time";
+    return NULL;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *FMUstate) {
+    ENTER("fmi2DeSerializeFMUstate", ANY_MODE)
+    NOT_NULL("fmi2DeSerializeFMUstate", serializedState, 1)
+    NOT_NULL("fmi2DeSerializeFMUstate", FMUstate, 1)
+    SerialHeader header;
+    if (size != SERIAL_SIZE) {
+        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: expected %zu bytes, got %zu", SERIAL_SIZE, size);
+        return fmi2Error;
+    }
+    memcpy(&header, serializedState, sizeof header);
+    if (header.magic != STATE_MAGIC || header.core_size != sizeof(Core) ||
+        strncmp(header.guid, MODEL_GUID, sizeof header.guid) != 0) {
+        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: the bytes are not a state serialized by this FMU");
+        return fmi2Error;
+    }
+    Core core;
+    memcpy(&core, serializedState + sizeof header, sizeof core);
+    const char *why = invalid_core(inst, &core);
+    if (why) {
+        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: the serialized state is corrupt: %s", why);
+        return fmi2Error;
+    }
+    fmi2FMUstate state = NULL;
+    fmi2Status status = fmi2GetFMUstate(c, &state);  /* a new slot in this instance's list */
+    if (status != fmi2OK) return status;
+    ((SavedState *)state)->core = core;
+    *FMUstate = state;
+    return fmi2OK;
+}
 
 /* ------------------------------------------------------------------ capabilities not offered */
 
-#define NOT_SUPPORTED(function, ...)                                                         \
-    fmi2Status function(__VA_ARGS__) {                                                       \
-        Instance *inst = (Instance *)c;                                                      \
-        if (!inst) return fmi2Error;                                                         \
-        LOG_ERROR_MSG(inst, #function ": not supported (see the capability flags in modelDescription.xml)"); \
-        return fmi2Error;                                                                    \
-    }
-
-/* These functions only refuse, so their parameters go unused. */
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
-NOT_SUPPORTED(fmi2GetFMUstate, fmi2Component c, fmi2FMUstate *FMUstate)
-NOT_SUPPORTED(fmi2SetFMUstate, fmi2Component c, fmi2FMUstate FMUstate)
-NOT_SUPPORTED(fmi2FreeFMUstate, fmi2Component c, fmi2FMUstate *FMUstate)
-NOT_SUPPORTED(fmi2SerializedFMUstateSize, fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
-NOT_SUPPORTED(fmi2SerializeFMUstate, fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size)
-NOT_SUPPORTED(fmi2DeSerializeFMUstate, fmi2Component c, const fmi2Byte serializedState[], size_t size, fmi2FMUstate *FMUstate)
-NOT_SUPPORTED(fmi2GetDirectionalDerivative, fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
-              const fmi2ValueReference vKnown_ref[], size_t nKnown, const fmi2Real dvKnown[], fmi2Real dvUnknown[])
-NOT_SUPPORTED(fmi2SetRealInputDerivatives, fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-              const fmi2Integer order[], const fmi2Real value[])
-NOT_SUPPORTED(fmi2GetRealOutputDerivatives, fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-              const fmi2Integer order[], fmi2Real value[])
-NOT_SUPPORTED(fmi2CancelStep, fmi2Component c)
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    ENTER("fmi2GetDirectionalDerivative", ANY_MODE)
+    LOG_ERROR_MSG(inst, "fmi2GetDirectionalDerivative: not supported (providesDirectionalDerivative is false)");
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[]) {
+    ENTER("fmi2GetRealOutputDerivatives", ANY_MODE)
+    LOG_ERROR_MSG(inst, "fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder is 0)");
+    return fmi2Error;
+}
 #pragma GCC diagnostic pop
 
+fmi2Status fmi2CancelStep(fmi2Component c) {
+    ENTER("fmi2CancelStep", ANY_MODE)
+    LOG_ERROR_MSG(inst, "fmi2CancelStep: doStep never runs asynchronously, so there is nothing to cancel");
+    return fmi2Error;
+}
+
 /* ------------------------------------------------------------------ co-simulation */
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    ENTER("fmi2SetRealInputDerivatives", MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE)
+    CS_ONLY("fmi2SetRealInputDerivatives")
+    NOT_NULL("fmi2SetRealInputDerivatives", vr, nvr)
+    NOT_NULL("fmi2SetRealInputDerivatives", order, nvr)
+    NOT_NULL("fmi2SetRealInputDerivatives", value, nvr)
+    for (size_t i = 0; i < nvr; i++) {
+        if (vr[i] != VR_ballast_mass) {
+            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: value reference %u is not a real input", (unsigned)vr[i]);
+            return fmi2Error;
+        }
+        if (order[i] != 1) {
+            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: order %d is not supported (only 1: the ramp rate)",
+                          (int)order[i]);
+            return fmi2Error;
+        }
+        if (!isfinite(value[i])) {
+            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: the derivative of ballast_mass must be finite (got %g)",
+                          value[i]);
+            return fmi2Error;
+        }
+    }
+    for (size_t i = 0; i < nvr; i++) {
+        inst->core.command_rate = value[i];
+        inst->core.command_time = inst->core.time;
+    }
+    inst->core.outputs_stale = 1;
+    return fmi2OK;
+}
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     (void)noSetFMUStatePriorToCurrentPoint;
     ENTER("fmi2DoStep", MODE_STEP_COMPLETE)
+    Core *k = &inst->core;
     double t = currentCommunicationPoint, h = communicationStepSize;
     if (!isfinite(t) || !isfinite(h) || !(h > 0.0)) {
         LOG_ERROR_MSG(inst, "fmi2DoStep: the communication step must be a positive finite number "
                             "from a finite time (got t = %g, h = %g)", t, h);
         return fmi2Error;
     }
-    double slack = 1e-9 * fmax(1.0, fabs(inst->time));
-    if (fabs(t - inst->time) > slack) {
-        LOG_ERROR_MSG(inst, "fmi2DoStep: the step starts at t = %.17g s but the FMU is at t = %.17g s", t, inst->time);
+    double slack = 1e-9 * fmax(1.0, fabs(k->time));
+    if (fabs(t - k->time) > slack) {
+        LOG_ERROR_MSG(inst, "fmi2DoStep: the step starts at t = %.17g s but the FMU is at t = %.17g s", t, k->time);
         return fmi2Error;
     }
     double t_end = t + h;
-    if (!(t_end > inst->time)) {
-        LOG_ERROR_MSG(inst, "fmi2DoStep: h = %g is too small to advance time from %.17g s", h, inst->time);
+    if (!(t_end > k->time)) {
+        LOG_ERROR_MSG(inst, "fmi2DoStep: h = %g is too small to advance time from %.17g s", h, k->time);
         return fmi2Error;
     }
-    if (inst->stop_time_defined && t_end > inst->stop_time + 1e-9 * fmax(1.0, fabs(inst->stop_time))) {
-        LOG_ERROR_MSG(inst, "fmi2DoStep: the step would end at %.17g s, after the stop time %.17g s", t_end, inst->stop_time);
+    if (k->stop_time_defined && t_end > k->stop_time + 1e-9 * fmax(1.0, fabs(k->stop_time))) {
+        LOG_ERROR_MSG(inst, "fmi2DoStep: the step would end at %.17g s, after the stop time %.17g s", t_end, k->stop_time);
         return fmi2Error;
     }
-    double t_reached = inst->time;
-    OdeStatus result = ode_integrate(&inst->solver, rhs, inst, &t_reached, inst->state, t_end, MAX_STEPS_PER_DO_STEP);
+    double t_reached = k->time;
+    long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
+    OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps);
+    k->outputs_stale = 1;
     if (result != ODE_OK) {
-        inst->time = t_reached;
-        compute_outputs(inst);
-        inst->mode = MODE_STEP_FAILED;
+        k->time = t_reached;
+        k->mode = MODE_STEP_FAILED;
         log_message(inst, fmi2Discard, LOG_DISCARD, "fmi2DoStep: stopped at t = %.17g s: %s", t_reached,
                     ode_status_message(result));
         return fmi2Discard;
     }
-    inst->time = t_end;
-    compute_outputs(inst);
+    k->time = t_end;
     log_message(inst, fmi2OK, LOG_ALL, "fmi2DoStep: t = %.17g s, %ld steps (%ld rejected), %ld evaluations so far",
-                t_end, inst->solver.steps, inst->solver.rejected, inst->solver.rhs_evals);
+                t_end, k->solver.steps, k->solver.rejected, k->solver.rhs_evals);
     return fmi2OK;
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    ENTER("fmi2GetStatus", AFTER_INIT)
-    if (!value) {
-        LOG_ERROR_MSG(inst, "fmi2GetStatus: value is NULL");
-        return fmi2Error;
-    }
+    ENTER("fmi2GetStatus", MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+    CS_ONLY("fmi2GetStatus")
+    NOT_NULL("fmi2GetStatus", value, 1)
     if (s == fmi2DoStepStatus) {
-        /* doStep never runs asynchronously, so there is never a pending step */
-        *value = inst->mode == MODE_STEP_FAILED ? fmi2Discard : fmi2OK;
+        /* doStep never runs asynchronously, so a step is never pending */
+        *value = inst->core.mode == MODE_STEP_FAILED ? fmi2Discard : fmi2OK;
         return fmi2OK;
     }
     LOG_ERROR_MSG(inst, "fmi2GetStatus: status kind %d is not available", (int)s);
@@ -517,13 +759,11 @@ fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *va
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    ENTER("fmi2GetRealStatus", AFTER_INIT)
-    if (!value) {
-        LOG_ERROR_MSG(inst, "fmi2GetRealStatus: value is NULL");
-        return fmi2Error;
-    }
+    ENTER("fmi2GetRealStatus", MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+    CS_ONLY("fmi2GetRealStatus")
+    NOT_NULL("fmi2GetRealStatus", value, 1)
     if (s == fmi2LastSuccessfulTime) {
-        *value = inst->time;
+        *value = inst->core.time;
         return fmi2OK;
     }
     LOG_ERROR_MSG(inst, "fmi2GetRealStatus: status kind %d is not available", (int)s);
@@ -531,22 +771,19 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    (void)s;
     (void)value;
-    ENTER("fmi2GetIntegerStatus", AFTER_INIT)
-    LOG_ERROR_MSG(inst, "fmi2GetIntegerStatus: no integer status is available");
+    ENTER("fmi2GetIntegerStatus", MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+    CS_ONLY("fmi2GetIntegerStatus")
+    LOG_ERROR_MSG(inst, "fmi2GetIntegerStatus: status kind %d is not available", (int)s);
     return fmi2Discard;
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    ENTER("fmi2GetBooleanStatus", AFTER_INIT)
-    if (!value) {
-        LOG_ERROR_MSG(inst, "fmi2GetBooleanStatus: value is NULL");
-        return fmi2Error;
-    }
+    ENTER("fmi2GetBooleanStatus", MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+    CS_ONLY("fmi2GetBooleanStatus")
+    NOT_NULL("fmi2GetBooleanStatus", value, 1)
     if (s == fmi2Terminated) {
-        /* The model never asks to end the simulation on its own. */
-        *value = fmi2False;
+        *value = fmi2False;  /* the model never asks to end the simulation */
         return fmi2OK;
     }
     LOG_ERROR_MSG(inst, "fmi2GetBooleanStatus: status kind %d is not available", (int)s);
@@ -554,9 +791,126 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    (void)s;
     (void)value;
-    ENTER("fmi2GetStringStatus", AFTER_INIT)
-    LOG_ERROR_MSG(inst, "fmi2GetStringStatus: no string status is available");
+    ENTER("fmi2GetStringStatus", MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
+    CS_ONLY("fmi2GetStringStatus")
+    LOG_ERROR_MSG(inst, "fmi2GetStringStatus: status kind %d is not available", (int)s);
     return fmi2Discard;
+}
+
+/* ------------------------------------------------------------------ model exchange */
+
+fmi2Status fmi2EnterEventMode(fmi2Component c) {
+    ENTER("fmi2EnterEventMode", MODE_EVENT | MODE_CONTINUOUS_TIME)
+    ME_ONLY("fmi2EnterEventMode")
+    inst->core.mode = MODE_EVENT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo) {
+    ENTER("fmi2NewDiscreteStates", MODE_EVENT)
+    ME_ONLY("fmi2NewDiscreteStates")
+    NOT_NULL("fmi2NewDiscreteStates", eventInfo, 1)
+    /* The model has no discrete states and no events of its own. */
+    eventInfo->newDiscreteStatesNeeded = fmi2False;
+    eventInfo->terminateSimulation = fmi2False;
+    eventInfo->nominalsOfContinuousStatesChanged = fmi2False;
+    eventInfo->valuesOfContinuousStatesChanged = fmi2False;
+    eventInfo->nextEventTimeDefined = fmi2False;
+    eventInfo->nextEventTime = 0.0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
+    ENTER("fmi2EnterContinuousTimeMode", MODE_EVENT)
+    ME_ONLY("fmi2EnterContinuousTimeMode")
+    inst->core.mode = MODE_CONTINUOUS_TIME;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    ENTER("fmi2CompletedIntegratorStep", MODE_CONTINUOUS_TIME)
+    ME_ONLY("fmi2CompletedIntegratorStep")
+    NOT_NULL("fmi2CompletedIntegratorStep", enterEventMode, 1)
+    NOT_NULL("fmi2CompletedIntegratorStep", terminateSimulation, 1)
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
+    ENTER("fmi2SetTime", MODE_EVENT | MODE_CONTINUOUS_TIME)
+    ME_ONLY("fmi2SetTime")
+    if (!isfinite(time)) {
+        LOG_ERROR_MSG(inst, "fmi2SetTime: time must be finite (got %g)", time);
+        return fmi2Error;
+    }
+    inst->core.time = time;
+    inst->core.outputs_stale = 1;
+    return fmi2OK;
+}
+
+static int bad_state_count(Instance *inst, const char *function, size_t n) {
+    if (n == GLIDER_N_STATES) return 0;
+    LOG_ERROR_MSG(inst, "%s: the model has %d continuous states, not %zu", function, GLIDER_N_STATES, n);
+    return 1;
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
+    ENTER("fmi2SetContinuousStates", MODE_CONTINUOUS_TIME)
+    ME_ONLY("fmi2SetContinuousStates")
+    if (bad_state_count(inst, "fmi2SetContinuousStates", nx)) return fmi2Error;
+    NOT_NULL("fmi2SetContinuousStates", x, nx)
+    for (size_t i = 0; i < nx; i++) {
+        if (!isfinite(x[i])) {
+            LOG_ERROR_MSG(inst, "fmi2SetContinuousStates: state %s is not finite (got %g); the states are not changed",
+                          VARIABLES[STATE_VRS[i]].name, x[i]);
+            return fmi2Error;
+        }
+    }
+    memcpy(inst->core.state, x, sizeof inst->core.state);
+    inst->core.outputs_stale = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx) {
+    ENTER("fmi2GetDerivatives", MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
+    ME_ONLY("fmi2GetDerivatives")
+    if (bad_state_count(inst, "fmi2GetDerivatives", nx)) return fmi2Error;
+    NOT_NULL("fmi2GetDerivatives", derivatives, nx)
+    if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);
+    rhs(inst, inst->core.time, inst->core.state, derivatives);
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
+    (void)eventIndicators;
+    ENTER("fmi2GetEventIndicators", MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
+    ME_ONLY("fmi2GetEventIndicators")
+    if (ni != 0) {
+        LOG_ERROR_MSG(inst, "fmi2GetEventIndicators: the model has no event indicators, not %zu", ni);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
+    ENTER("fmi2GetContinuousStates", MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
+    ME_ONLY("fmi2GetContinuousStates")
+    if (bad_state_count(inst, "fmi2GetContinuousStates", nx)) return fmi2Error;
+    NOT_NULL("fmi2GetContinuousStates", x, nx)
+    if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);
+    memcpy(x, inst->core.state, sizeof inst->core.state);
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx) {
+    ENTER("fmi2GetNominalsOfContinuousStates", ANY_MODE)
+    ME_ONLY("fmi2GetNominalsOfContinuousStates")
+    if (bad_state_count(inst, "fmi2GetNominalsOfContinuousStates", nx)) return fmi2Error;
+    NOT_NULL("fmi2GetNominalsOfContinuousStates", x_nominal, nx)
+    for (size_t i = 0; i < nx; i++) x_nominal[i] = 1.0;
+    return fmi2OK;
 }

@@ -3,10 +3,12 @@
 
 modelDescription.xml is the one description of the FMU's variables; the C code
 never lists them by hand. This script writes `model_variables.h` with the GUID,
-one `VR_<name>` constant per variable and a table of name, causality,
-variability, start, min and max indexed by value reference.
+one `VR_<name>` constant per variable, a table of name, causality,
+variability, start, min and max indexed by value reference, and the value
+references of the continuous states and their derivatives (Model Exchange).
 
 Usage: generate_variables.py MODEL_DESCRIPTION OUTPUT_HEADER
+       generate_variables.py --markdown MODEL_DESCRIPTION   (the README's variable table)
 """
 import math
 import sys
@@ -53,6 +55,13 @@ def generate(model_description_path):
             max=c_double(real.get("max"), "INFINITY"),
             has_start=real.get("start") is not None,
         ))
+    # Continuous states in the order of ModelStructure/Derivatives (the ME state vector).
+    derivative_vrs, state_vrs = [], []
+    derivatives = root.find("ModelStructure").find("Derivatives")
+    for unknown in (derivatives if derivatives is not None else []):
+        der = variables[int(unknown.get("index")) - 1]
+        derivative_vrs.append(int(der.get("valueReference")))
+        state_vrs.append(int(variables[int(der.find("Real").get("derivative")) - 1].get("valueReference")))
     guid = root.get("guid")
     cs = root.find("CoSimulation")
     identifier = cs.get("modelIdentifier")
@@ -65,6 +74,10 @@ def generate(model_description_path):
     out.append(f'#define MODEL_IDENTIFIER_STRING "{identifier}"')
     out.append(f'#define MODEL_GUID "{guid}"')
     out.append(f"#define N_VARIABLES {len(rows)}")
+    out.append("")
+    out.append(f"#define N_MODEL_STATES {len(state_vrs)}")
+    out.append(f"#define MODEL_STATE_VRS {{{', '.join(map(str, state_vrs))}}}")
+    out.append(f"#define MODEL_DERIVATIVE_VRS {{{', '.join(map(str, derivative_vrs))}}}")
     out.append("")
     out.append("enum ValueReference {")
     for r in rows:
@@ -83,7 +96,20 @@ def generate(model_description_path):
     return "\n".join(out) + "\n"
 
 
+def markdown(model_description_path):
+    rows = ["| name | causality | unit | default | description |", "|---|---|---|---|---|"]
+    for sv in ET.parse(model_description_path).getroot().find("ModelVariables").findall("ScalarVariable"):
+        real = sv.find("Real")
+        start = real.get("start")
+        rows.append(f"| `{sv.get('name')}` | {sv.get('causality', 'local')} | {real.get('unit', '')} | "
+                    f"{start if start is not None else ''} | {sv.get('description', '')} |")
+    return "\n".join(rows) + "\n"
+
+
 if __name__ == "__main__":
+    if len(sys.argv) == 3 and sys.argv[1] == "--markdown":
+        sys.stdout.write(markdown(sys.argv[2]))
+        raise SystemExit(0)
     if len(sys.argv) != 3:
         raise SystemExit(__doc__)
     text = generate(sys.argv[1])

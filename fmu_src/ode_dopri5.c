@@ -52,7 +52,7 @@ static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const do
     d0 = sqrt(d0 / n);
     d1 = sqrt(d1 / n);
     double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
-    h0 = fmin(h0, span);
+    h0 = fmin(h0, span);  /* only for the trial evaluation below */
     for (int i = 0; i < n; i++) y1[i] = y[i] + h0 * f0[i];
     f(ctx, t + h0, y1, f1);
     s->rhs_evals++;
@@ -65,7 +65,8 @@ static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const do
     d2 = sqrt(d2 / n) / h0;
     double dmax = fmax(d1, d2);
     double h1 = (dmax <= 1e-15) ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / dmax, 1.0 / 5);
-    return fmin(fmin(100 * h0, h1), span);
+    /* Not cut to the span: a short first communication step must not shrink the steps after it. */
+    return fmin(100 * fmax(h0, 1e-6), h1);
 }
 
 OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double *y, double t_end,

@@ -1,0 +1,69 @@
+"""FMI conformance and robustness, through the C driver tests/c/fmi_conformance.c (no Python in the
+calls): one test per rule, then the whole driver under AddressSanitizer + UBSan and under valgrind."""
+
+import os
+import subprocess
+
+import pytest
+
+from conftest import FMI_HEADERS, REPO
+
+SOURCES = REPO / "build" / "fmu" / "sources"
+DRIVER = REPO / "tests" / "c" / "fmi_conformance.c"
+PACKAGED_SO = REPO / "build" / "fmu" / "binaries" / "linux64" / "Glider.so"
+CASES = [
+    "null_instance", "instantiate_rejects_bad_arguments", "illegal_call_sequences", "value_references_and_arrays",
+    "bad_values", "bad_communication_steps", "divergence_ends_with_discard", "logging_categories",
+    "reset_returns_to_instantiated", "fmu_state_rollback_is_bit_exact", "rollback_after_discard",
+    "input_derivatives", "instances_in_threads_agree", "thousand_instantiate_free_cycles", "model_exchange",
+    "random_call_sequences",
+]
+SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g", "-O1"]
+
+
+def compile_driver(output, extra=()):
+    subprocess.run(["cc", "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror", *extra, "-I", FMI_HEADERS,
+                    "-I", str(SOURCES), str(DRIVER), "-o", str(output), "-ldl", "-lpthread", "-lm"], check=True)
+    return output
+
+
+@pytest.fixture(scope="module")
+def driver(fmu, tmp_path_factory):
+    return compile_driver(tmp_path_factory.mktemp("driver") / "fmi_conformance")
+
+
+def run(command, env=None, timeout=600):
+    return subprocess.run([str(c) for c in command], capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, **(env or {})})
+
+
+def test_the_driver_knows_every_case(driver):
+    listed = run([driver, PACKAGED_SO, "list"]).stdout.split()
+    assert listed == CASES
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_conformance_rule(driver, case):
+    result = run([driver, PACKAGED_SO, case])
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert f"PASS {case}" in result.stdout
+
+
+def test_all_rules_under_address_and_undefined_behaviour_sanitizers(fmu, tmp_path):
+    library = tmp_path / "Glider_asan.so"
+    subprocess.run(["cc", "-std=c99", *SANITIZE, "-fPIC", "-shared", "-I", FMI_HEADERS, "-I", str(SOURCES),
+                    *map(str, sorted(SOURCES.glob("*.c"))), "-o", str(library), "-lm"], check=True)
+    driver = compile_driver(tmp_path / "fmi_conformance_asan", SANITIZE)
+    result = run([driver, library], env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
+                                         "UBSAN_OPTIONS": "print_stacktrace=1"})
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+    assert "runtime error" not in result.stderr and "AddressSanitizer" not in result.stderr
+
+
+def test_all_rules_under_valgrind_memcheck_on_the_packaged_binary(driver):
+    result = run(["valgrind", "--quiet", "--leak-check=full", "--show-leak-kinds=definite,indirect,possible",
+                  "--errors-for-leak-kinds=definite,indirect,possible", "--error-exitcode=99", driver, PACKAGED_SO],
+                 env={"RANDOM_CALLS": "20000"})
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert f"{len(CASES)} passed, 0 failed" in result.stdout
