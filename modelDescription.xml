@@ -242,6 +242,12 @@
     <!-- 57 --> <ScalarVariable name="max_integrator_steps" valueReference="56" causality="parameter" variability="fixed" description="most integrator steps one fmi2DoStep may take (about 0.5 s of flight each); a longer step ends with fmi2Discard so that no call can hang">
       <Real unit="1" min="1" max="1e9" start="2000000.0"/>
     </ScalarVariable>
+    <!-- 58 --> <ScalarVariable name="integrator_steps" valueReference="57" causality="output" variability="discrete" initial="calculated" description="accepted steps of the internal integrator since initialization (co-simulation)">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 59 --> <ScalarVariable name="rhs_evaluations" valueReference="58" causality="output" variability="discrete" initial="calculated" description="evaluations of the right-hand side by the internal integrator since initialization (co-simulation)">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -267,6 +273,8 @@
       <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
     </Outputs>
     <Derivatives>
       <Unknown index="49"/>
@@ -305,6 +313,8 @@
       <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
     </InitialUnknowns>
   </ModelStructure>
 

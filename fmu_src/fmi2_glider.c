@@ -53,6 +53,7 @@ typedef struct {
     double command_time;             /* when ballast_mass was set: the ramp starts there */
     int stop_time_defined;
     int outputs_stale;               /* values[] of outputs need recomputing */
+    int input_changed;               /* the command function changed since the last doStep */
     Mode mode;
 } Core;
 
@@ -213,6 +214,8 @@ static void compute_outputs(Instance *inst) {
     v[VR_momentum_z] = inv.momentum_z;
     v[VR_angular_momentum] = inv.angular_momentum;
     v[VR_mechanical_energy] = inv.mechanical_energy;
+    v[VR_integrator_steps] = (double)k->solver.steps;
+    v[VR_rhs_evaluations] = (double)k->solver.rhs_evals;
     k->outputs_stale = 0;
 }
 
@@ -373,7 +376,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         status = fmi2Warning;
     }
     double rtol = k->experiment_tolerance > 0.0 ? k->experiment_tolerance : k->values[VR_tolerance];
-    ode_init(&k->solver, GLIDER_N_STATES, rtol, rtol);
+    ode_init(&k->solver, rtol, rtol);
     initial_state(inst);
     k->mode = inst->type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
     log_message(inst, fmi2OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
@@ -463,7 +466,9 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
                             value[i], k->values[VR_tank_capacity], x);
                 status = fmi2Warning;
             }
-            k->command_rate = 0.0;  /* a new value starts a new staircase step, or a new ramp */
+            /* A new value starts a new staircase step, or a new ramp. */
+            if (x != command_at(inst, k->time) || k->command_rate != 0.0) k->input_changed = 1;
+            k->command_rate = 0.0;
             k->command_time = k->time;
         }
         k->values[vr[i]] = x;
@@ -696,6 +701,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
         }
     }
     for (size_t i = 0; i < nvr; i++) {
+        if (value[i] != inst->core.command_rate) inst->core.input_changed = 1;
         inst->core.command_rate = value[i];
         inst->core.command_time = inst->core.time;
     }
@@ -730,7 +736,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     }
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
-    OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps);
+    OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps,
+                                     !k->input_changed);
+    k->input_changed = 0;
     k->outputs_stale = 1;
     if (result != ODE_OK) {
         k->time = t_reached;

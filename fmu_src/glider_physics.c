@@ -1,6 +1,18 @@
+#if defined(__GLIBC__) || defined(__linux__)
+#define _GNU_SOURCE /* sincos: one call for both, where libm has it */
+#endif
 #include "glider_physics.h"
 
 #include <math.h>
+
+static void sin_cos(double angle, double *s, double *c) {
+#ifdef _GNU_SOURCE
+    sincos(angle, s, c);
+#else
+    *s = sin(angle);
+    *c = cos(angle);
+#endif
+}
 
 double glider_tank_x(const GliderParams *p, double tank_mass) {
     return p->x_CB_tank_empty + (p->x_CB_tank_full - p->x_CB_tank_empty) * (tank_mass / p->tank_capacity);
@@ -74,8 +86,7 @@ void glider_evaluate(const GliderParams *p, const double *s, double command, Gli
     velocities_from_momenta(p, s, o);
     o->speed = sqrt(o->U * o->U + o->W * o->W);
     o->alpha = (o->speed > 0.0) ? atan2(o->W, o->U) : 0.0;  /* at rest: no flow, no angle */
-    o->sin_theta = sin(s[STATE_THETA]);
-    o->cos_theta = cos(s[STATE_THETA]);
+    sin_cos(s[STATE_THETA], &o->sin_theta, &o->cos_theta);
     external_forces(p, o);
 }
 

@@ -2,6 +2,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 /* Butcher tableau of Dormand and Prince (1980). */
 static const double C2 = 1.0 / 5, C3 = 3.0 / 10, C4 = 4.0 / 5, C5 = 8.0 / 9;
@@ -20,8 +21,9 @@ static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 
 /* Controller constants of Hairer's DOPRI5. */
 static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.04;
 
-void ode_init(OdeSolver *s, int dim, double rtol, double atol) {
-    s->dim = dim;
+void ode_init(OdeSolver *s, double rtol, double atol) {
+    memset(s, 0, sizeof *s);
+    s->dim = ODE_DIM;
     s->rtol = rtol;
     s->atol = atol;
     s->h = 0.0;
@@ -40,10 +42,10 @@ static double error_scale(const OdeSolver *s, double a, double b) {
 }
 
 /* Starting step from the size of y and y' (Hairer's heuristic, one extra evaluation). */
-static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const double *y,
-                           const double *f0, double span) {
-    int n = s->dim;
-    double d0 = 0, d1 = 0, y1[ODE_MAX_DIM], f1[ODE_MAX_DIM];
+static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const double *y, const double *f0,
+                           double span) {
+    const int n = ODE_DIM;
+    double d0 = 0, d1 = 0, y1[ODE_DIM], f1[ODE_DIM];
     for (int i = 0; i < n; i++) {
         double sc = error_scale(s, y[i], y[i]);
         d0 += (y[i] / sc) * (y[i] / sc);
@@ -70,15 +72,20 @@ static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const do
 }
 
 OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double *y, double t_end,
-                        long max_steps) {
-    const int n = s->dim;
-    double k1[ODE_MAX_DIM], k2[ODE_MAX_DIM], k3[ODE_MAX_DIM], k4[ODE_MAX_DIM], k5[ODE_MAX_DIM],
-        k6[ODE_MAX_DIM], k7[ODE_MAX_DIM], yt[ODE_MAX_DIM], ynew[ODE_MAX_DIM];
+                        long max_steps, int rhs_unchanged) {
+    const int n = ODE_DIM;
+    double k1[ODE_DIM], k2[ODE_DIM], k3[ODE_DIM], k4[ODE_DIM], k5[ODE_DIM], k6[ODE_DIM], k7[ODE_DIM],
+        yt[ODE_DIM], ynew[ODE_DIM];
     double t = *t_io;
 
-    /* The input may have changed since the last call: the first stage is always fresh. */
-    f(ctx, t, y, k1);
-    s->rhs_evals++;
+    /* The last stage of the previous call is this call's first (FSAL), unless the caller
+     * changed the right-hand side (an input) in between. */
+    if (rhs_unchanged && s->fsal_valid && s->fsal_t == t) {
+        memcpy(k1, s->fsal, sizeof k1);
+    } else {
+        f(ctx, t, y, k1);
+        s->rhs_evals++;
+    }
     if (!all_finite(k1, n)) return ODE_NOT_FINITE;
     if (s->h <= 0.0) s->h = initial_step(s, f, ctx, t, y, k1, t_end - t);
 
@@ -125,8 +132,8 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
             double r = e / error_scale(s, y[i], ynew[i]);
             err += r * r;
         }
-        err = sqrt(err / n);
-        if (!isfinite(err) || !all_finite(ynew, n) || !all_finite(k7, n)) {
+        err = sqrt(err / n);  /* NaN or infinity in any stage or in ynew makes err non-finite */
+        if (!isfinite(err)) {
             /* Treat a non-finite trial like a failed error test: retry much smaller. */
             s->h = h * FAC_MIN;
             s->rejected++;
@@ -141,7 +148,8 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
             fac = fmax(1.0 / FAC_MAX, fmin(1.0 / FAC_MIN, fac));
             double h_new = h / fac;
             if (rejected_last) h_new = fmin(h_new, h);
-            s->err_old = fmax(err, 1e-4);
+            /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
+            if (!landing) s->err_old = fmax(err, 1e-4);
             t = t_new;
             for (int i = 0; i < n; i++) {
                 y[i] = ynew[i];
@@ -157,6 +165,9 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
             rejected_last = 1;
         }
     }
+    memcpy(s->fsal, k1, sizeof s->fsal);
+    s->fsal_t = t_end;
+    s->fsal_valid = 1;
     *t_io = t_end;
     return ODE_OK;
 }

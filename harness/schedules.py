@@ -14,6 +14,9 @@ LIGHT = 0.56  # kg, Section 4
 class PaperSchedule:
     """Section 4's open-loop saw-tooth: hold heavy, ramp to light, hold light, ramp to heavy.
 
+    Schedules with a rate(t) method are flown as ramps: fly() passes the slope to the FMU
+    with fmi2SetRealInputDerivatives, so the flight does not depend on the communication step.
+
     The paper gives the two masses and the start; the hold and ramp times are
     ours (see the README): the dive hold is shorter than the climb hold because
     the heavy glider sinks faster than the light one rises, so that each cycle
@@ -43,6 +46,17 @@ class PaperSchedule:
             return self.light
         phase -= self.climb_hold
         return self.light + (self.heavy - self.light) * phase / self.ramp
+
+    def rate(self, t):
+        """d(command)/dt from t on (the slope of the ramp t is on), for fmi2SetRealInputDerivatives."""
+        phase = math.fmod(t, self.period)
+        if phase < 0:
+            phase += self.period
+        if self.dive_hold <= phase < self.dive_hold + self.ramp:
+            return (self.light - self.heavy) / self.ramp
+        if phase >= self.dive_hold + self.ramp + self.climb_hold:
+            return (self.heavy - self.light) / self.ramp
+        return 0.0
 
     def describe(self):
         return dict(kind="paper", heavy=self.heavy, light=self.light, dive_hold=self.dive_hold,
@@ -150,6 +164,13 @@ class CsvSchedule:
         t0, t1 = self.times[i - 1], self.times[i]
         m0, m1 = self.masses[i - 1], self.masses[i]
         return float(m0 + (m1 - m0) * (t - t0) / (t1 - t0))
+
+    def rate(self, t):
+        """d(command)/dt from t on: the slope of the row pair t is between, 0 outside."""
+        i = int(np.searchsorted(self.times, t, side="right"))
+        if i == 0 or i == len(self.times):
+            return 0.0
+        return float((self.masses[i] - self.masses[i - 1]) / (self.times[i] - self.times[i - 1]))
 
     def describe(self):
         return dict(kind="csv", path=self.path, rows=len(self.times))

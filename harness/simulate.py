@@ -41,8 +41,10 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
     """Fly from start_time to stop_time with communication step `step`.
 
     schedule(t, outputs) -> ballast command in kg, where outputs is a dict of the
-    FMU's outputs at time t (empty before the first step is taken: the initial
-    command is schedule(start_time, initial outputs)).
+    FMU's outputs at time t (the initial command is schedule(start_time, initial
+    outputs)). If the schedule has a rate(t) method, its slope is passed with
+    fmi2SetRealInputDerivatives, so that the FMU follows ramps exactly instead of
+    a staircase of communication steps.
     stop_when(t, outputs) -> bool ends the flight early (a mission that is done).
     Returns a numpy structured array with time, ballast_mass and every output.
     """
@@ -64,6 +66,7 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
         raise ValueError(f"the stop time {stop_time} is not a whole number of steps of {step} s")
     slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped(fmu),
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
+    rate = getattr(schedule, "rate", None)
     rows = np.zeros(n_steps + 1, dtype=[("time", float), ("ballast_mass", float)] + [(n, float) for n in outputs])
     try:
         slave.instantiate(loggingOn=False)
@@ -84,6 +87,8 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
                 rows = rows[:i + 1]
                 break
             slave.setReal([vrs["ballast_mass"]], [command])
+            if rate is not None:
+                slave.setRealInputDerivatives([vrs["ballast_mass"]], [1], [float(rate(t))])
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         slave.terminate()
     except Exception as error:  # fmpy raises plain Exceptions for fmi2Error

@@ -24,7 +24,8 @@ def paper_staircase(stop_time, step=1.0):
 def test_model_exchange_with_cvode_matches_co_simulation_on_the_paper_sawtooth(fmu):
     me = simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10,
                       stop_time=2000, output_interval=1, input=paper_staircase(2000), output=list(PROBES))
-    cs = fly(PaperSchedule(), 2000, 1.0, dict(tolerance=1e-10), fmu)
+    staircase = PaperSchedule()
+    cs = fly(lambda t, outputs: staircase(t), 2000, 1.0, dict(tolerance=1e-10), fmu)  # no rate: held values
     # fmpy records both sides of each input event; the co-simulation rows are the left sides
     first = np.array([np.flatnonzero(me["time"] == t)[0] for t in cs["time"]])
     for name in PROBES:
@@ -49,6 +50,6 @@ def test_ecos_engine_flies_the_fmu_like_fmpy(fmu):
             assert sim.get_time() == 1000.0
             sim.terminate()
     ecos = np.array(recorded)
-    ours = fly(schedule, 1000, 1.0, fmu=fmu)
+    ours = fly(lambda t, outputs: schedule(t), 1000, 1.0, fmu=fmu)  # held over each step, as set above
     for i, name in enumerate(PROBES):
         np.testing.assert_allclose(ecos[:, i], ours[name], rtol=0, atol=1e-12, err_msg=name)

@@ -48,3 +48,15 @@ def test_a_single_long_communication_step_works(fmu):
     fine = fly(lambda t, o: 2.2, 1000, 1.0, fmu=fmu)
     assert abs(one_step["x"][-1] - fine["x"][-1]) < 2e-5
     assert abs(one_step["z"][-1] - fine["z"][-1]) < 2e-5
+
+
+def test_ramps_passed_as_input_derivatives_make_the_paper_flight_independent_of_the_step(fmu):
+    from harness.schedules import PaperSchedule
+    runs = {h: fly(PaperSchedule(), 2000, h, fmu=fmu) for h in (0.1, 1.0, 10.0)}
+    for h in (0.1, 1.0):
+        every = int(round(10.0 / h))
+        assert position_error(runs[h], runs[10.0], every) < 1e-8, h
+    # while the same schedule as a staircase of 10 s steps is a different flight
+    staircase = PaperSchedule()
+    held = fly(lambda t, outputs: staircase(t), 2000, 10.0, fmu=fmu)
+    assert position_error(held, runs[10.0]) > 0.1

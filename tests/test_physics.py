@@ -99,7 +99,7 @@ def test_constant_ballast_converges_to_the_steady_glide_of_the_force_balance(fmu
     assert end["alpha"] == pytest.approx(trim.alpha, abs=1e-7)
     assert end["theta"] == pytest.approx(trim.theta, abs=1e-7)
     assert end["glide_path_angle"] == pytest.approx(trim.glide_path_angle, abs=1e-7)
-    assert abs(end["Q"]) < 1e-9
+    assert abs(end["Q"]) < 1e-8  # at the integrator's tolerance
     # heavy dives nose down, light climbs nose up with the default tank
     if not params:
         assert np.sign(trim.glide_path_angle) == np.sign(trim.theta) == -np.sign(ballast - NEUTRAL)

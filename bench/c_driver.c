@@ -1,0 +1,103 @@
+/*
+ * C-level benchmark driver: dlopen the packaged FMU binary and fly the paper's saw-tooth
+ * through the FMI 2.0 co-simulation API, as a C master would, with nothing else in the loop.
+ *
+ * usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N]
+ * prints one JSON object: the best wall time of N flights, the integrator's counts, the final
+ * state and the peak resident memory of the process.
+ */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "fmi2Functions.h"
+#include "model_variables.h"
+
+/* The paper schedule of harness/schedules.py: hold 2.2 kg 140 s, ramp 50 s, hold 0.56 kg 260 s, ramp 50 s. */
+static void paper_schedule(double t, double *value, double *rate) {
+    const double heavy = 2.2, light = 0.56, dive = 140, ramp = 50, climb = 260, period = 500;
+    double phase = fmod(t, period);
+    if (phase < dive) { *value = heavy; *rate = 0; return; }
+    phase -= dive;
+    if (phase < ramp) { *rate = (light - heavy) / ramp; *value = heavy + *rate * phase; return; }
+    phase -= ramp;
+    if (phase < climb) { *value = light; *rate = 0; return; }
+    phase -= climb;
+    *rate = (heavy - light) / ramp;
+    *value = light + *rate * phase;
+}
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                   fmi2String message, ...) {
+    (void)env, (void)category;
+    fprintf(stderr, "[%s %d] %s\n", name, (int)status, message);
+}
+
+static double now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        fprintf(stderr, "usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N]\n");
+        return 2;
+    }
+    double stop_time = 3600, step = 1.0, tolerance = 0;
+    int repeat = 5;
+    for (int i = 2; i + 1 < argc; i += 2) {
+        if (!strcmp(argv[i], "--stop-time")) stop_time = atof(argv[i + 1]);
+        else if (!strcmp(argv[i], "--step")) step = atof(argv[i + 1]);
+        else if (!strcmp(argv[i], "--tolerance")) tolerance = atof(argv[i + 1]);
+        else if (!strcmp(argv[i], "--repeat")) repeat = atoi(argv[i + 1]);
+        else { fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
+    }
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 1; }
+#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); if (!name) return 1;
+    LOAD(fmi2Instantiate) LOAD(fmi2SetupExperiment) LOAD(fmi2EnterInitializationMode)
+    LOAD(fmi2ExitInitializationMode) LOAD(fmi2DoStep) LOAD(fmi2GetReal) LOAD(fmi2SetReal)
+    LOAD(fmi2SetRealInputDerivatives) LOAD(fmi2FreeInstance)
+    fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
+    const fmi2ValueReference out[] = {VR_x, VR_z, VR_theta, VR_speed, VR_integrator_steps, VR_rhs_evaluations};
+    const fmi2ValueReference in = VR_ballast_mass, tol_vr = VR_tolerance;
+    const fmi2Integer order = 1;
+    long n = lround(stop_time / step);
+    double best = INFINITY, result[6] = {0};
+    for (int r = 0; r < repeat; r++) {
+        double start = now();
+        fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, MODEL_GUID, "", &callbacks, fmi2False, fmi2False);
+        if (!c || fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) != fmi2OK) return 1;
+        fmi2EnterInitializationMode(c);
+        if (tolerance > 0) fmi2SetReal(c, &tol_vr, 1, &tolerance);
+        double value, rate;
+        paper_schedule(0, &value, &rate);
+        fmi2SetReal(c, &in, 1, &value);
+        if (fmi2ExitInitializationMode(c) != fmi2OK) return 1;
+        for (long i = 0; i < n; i++) {
+            double t = i * step;
+            paper_schedule(t, &value, &rate);
+            fmi2SetReal(c, &in, 1, &value);
+            fmi2SetRealInputDerivatives(c, &in, 1, &order, &rate);
+            if (fmi2DoStep(c, t, step, fmi2True) != fmi2OK) { fprintf(stderr, "doStep failed at %g\n", t); return 1; }
+        }
+        fmi2GetReal(c, out, 6, result);
+        fmi2FreeInstance(c);
+        double elapsed = now() - start;
+        if (elapsed < best) best = elapsed;
+    }
+    struct rusage usage;
+    getrusage(RUSAGE_SELF, &usage);
+    printf("{\"stop_time\": %.17g, \"step\": %.17g, \"tolerance\": %.17g, \"repeat\": %d, \"wall_time\": %.9g, "
+           "\"x\": %.17g, \"z\": %.17g, \"theta\": %.17g, \"speed\": %.17g, \"integrator_steps\": %.0f, "
+           "\"rhs_evaluations\": %.0f, \"max_rss_kib\": %ld}\n",
+           stop_time, step, tolerance, repeat, best, result[0], result[1], result[2], result[3], result[4], result[5],
+           usage.ru_maxrss);
+    dlclose(lib);
+    return 0;
+}
