@@ -2,9 +2,10 @@
  * C-level benchmark driver: dlopen the packaged FMU binary and fly the paper's saw-tooth
  * through the FMI 2.0 co-simulation API, as a C master would, with nothing else in the loop.
  *
- * usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N]
+ * usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N] [--trajectory FILE]
  * prints one JSON object: the best wall time of N flights, the integrator's counts, the final
- * state and the peak resident memory of the process.
+ * state and the peak resident memory of the process; --trajectory writes t, x, z of the last
+ * flight at every communication point (outside the timing).
  */
 #include <dlfcn.h>
 #include <math.h>
@@ -50,11 +51,13 @@ int main(int argc, char **argv) {
     }
     double stop_time = 3600, step = 1.0, tolerance = 0;
     int repeat = 5;
+    const char *trajectory = NULL;
     for (int i = 2; i + 1 < argc; i += 2) {
         if (!strcmp(argv[i], "--stop-time")) stop_time = atof(argv[i + 1]);
         else if (!strcmp(argv[i], "--step")) step = atof(argv[i + 1]);
         else if (!strcmp(argv[i], "--tolerance")) tolerance = atof(argv[i + 1]);
         else if (!strcmp(argv[i], "--repeat")) repeat = atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--trajectory")) trajectory = argv[i + 1];
         else { fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -69,7 +72,10 @@ int main(int argc, char **argv) {
     const fmi2Integer order = 1;
     long n = lround(stop_time / step);
     double best = INFINITY, result[6] = {0};
+    double *track = trajectory ? (double *)malloc(sizeof(double) * 2 * (size_t)(n + 1)) : NULL;
     for (int r = 0; r < repeat; r++) {
+        int record = track && r == repeat - 1;
+        double elapsed_outside = 0;
         double start = now();
         fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, MODEL_GUID, "", &callbacks, fmi2False, fmi2False);
         if (!c || fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) != fmi2OK) return 1;
@@ -85,11 +91,24 @@ int main(int argc, char **argv) {
             fmi2SetReal(c, &in, 1, &value);
             fmi2SetRealInputDerivatives(c, &in, 1, &order, &rate);
             if (fmi2DoStep(c, t, step, fmi2True) != fmi2OK) { fprintf(stderr, "doStep failed at %g\n", t); return 1; }
+            if (record) {
+                double t0 = now();
+                fmi2GetReal(c, out, 2, track + 2 * (i + 1));
+                elapsed_outside += now() - t0;
+            }
         }
         fmi2GetReal(c, out, 6, result);
         fmi2FreeInstance(c);
-        double elapsed = now() - start;
+        double elapsed = now() - start - elapsed_outside;
         if (elapsed < best) best = elapsed;
+    }
+    if (track) {
+        FILE *file = fopen(trajectory, "w");
+        if (!file) return 1;
+        fprintf(file, "time,x,z\n%.17g,%.17g,%.17g\n", 0.0, 0.0, 0.0);
+        for (long i = 1; i <= n; i++) fprintf(file, "%.17g,%.17g,%.17g\n", i * step, track[2 * i], track[2 * i + 1]);
+        fclose(file);
+        free(track);
     }
     struct rusage usage;
     getrusage(RUSAGE_SELF, &usage);

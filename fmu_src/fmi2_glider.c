@@ -170,6 +170,7 @@ static void params_from_values(Instance *inst) {
     p->added_mass_U = v[VR_added_mass_U];
     p->added_mass_W = v[VR_added_mass_W];
     p->added_inertia_Q = v[VR_added_inertia_Q];
+    glider_derive(p);
 }
 
 /* Clamp a ballast command into [0, capacity]; 1 if it had to be clamped. */
@@ -734,6 +735,11 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
         LOG_ERROR_MSG(inst, "fmi2DoStep: the step would end at %.17g s, after the stop time %.17g s", t_end, k->stop_time);
         return fmi2Error;
     }
+#ifdef GLIDER_BENCH_NULL_STEP
+    /* bench/run.py builds this variant to measure the importer's own cost: no physics at all. */
+    k->time = t_end;
+    return fmi2OK;
+#endif
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
     OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps,

@@ -14,12 +14,17 @@ static void sin_cos(double angle, double *s, double *c) {
 #endif
 }
 
+void glider_derive(GliderParams *p) {
+    p->tank_x_per_kg = (p->x_CB_tank_full - p->x_CB_tank_empty) / p->tank_capacity;
+    p->inv_pump_time_constant = 1.0 / p->pump_time_constant;
+}
+
 double glider_tank_x(const GliderParams *p, double tank_mass) {
-    return p->x_CB_tank_empty + (p->x_CB_tank_full - p->x_CB_tank_empty) * (tank_mass / p->tank_capacity);
+    return p->x_CB_tank_empty + p->tank_x_per_kg * tank_mass;
 }
 
 double glider_pump_flow(const GliderParams *p, double tank_mass, double command) {
-    double flow = (command - tank_mass) / p->pump_time_constant;
+    double flow = (command - tank_mass) * p->inv_pump_time_constant;
     if (flow > p->pump_rate) return p->pump_rate;
     if (flow < -p->pump_rate) return -p->pump_rate;
     return flow;
@@ -30,13 +35,14 @@ static void mass_properties(const GliderParams *p, double tank_mass, double comm
     double x_t = glider_tank_x(p, tank_mass);
     double z_t = p->z_CB_tank;
     o->M = p->m_h + tank_mass;
+    double inv_M = 1.0 / o->M;
     o->x_CB_tank = x_t;
-    o->x_CB_CM = (p->m_h * p->x_CB_h + tank_mass * x_t) / o->M;
-    o->z_CB_CM = (p->m_h * p->z_CB_h + tank_mass * z_t) / o->M;
+    o->x_CB_CM = (p->m_h * p->x_CB_h + tank_mass * x_t) * inv_M;
+    o->z_CB_CM = (p->m_h * p->z_CB_h + tank_mass * z_t) * inv_M;
     o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t)
          + p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h);
     o->tank_mass_rate = glider_pump_flow(p, tank_mass, command);
-    o->x_CB_tank_rate = (p->x_CB_tank_full - p->x_CB_tank_empty) / p->tank_capacity * o->tank_mass_rate;
+    o->x_CB_tank_rate = p->tank_x_per_kg * o->tank_mass_rate;
 }
 
 /*
@@ -54,10 +60,11 @@ static void velocities_from_momenta(const GliderParams *p, const double *s, Glid
     double p2 = s[STATE_P_W];
     double p3 = s[STATE_H_Q] - m_t * p->z_CB_tank * o->x_CB_tank_rate;
     double Mz = M * zc, Mx = M * xc;
-    double pivot = o->I + p->added_inertia_Q - Mz * Mz / m_U - Mx * Mx / m_W;
-    o->Q = (p3 - Mz * p1 / m_U + Mx * p2 / m_W) / pivot;
-    o->U = (p1 - Mz * o->Q) / m_U;
-    o->W = (p2 + Mx * o->Q) / m_W;
+    double inv_U = 1.0 / m_U, inv_W = 1.0 / m_W;
+    double pivot = o->I + p->added_inertia_Q - Mz * Mz * inv_U - Mx * Mx * inv_W;
+    o->Q = (p3 - Mz * p1 * inv_U + Mx * p2 * inv_W) / pivot;
+    o->U = (p1 - Mz * o->Q) * inv_U;
+    o->W = (p2 + Mx * o->Q) * inv_W;
 }
 
 /* External generalized forces Q*, eq. (3.4), in the body frame about the CB. */

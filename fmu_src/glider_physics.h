@@ -31,7 +31,12 @@ typedef struct {
     double g, v, rho;                                   /* environment */
     double K_D0, K_D, K_alpha, K_M, K_Q;                /* hydrodynamics */
     double added_mass_U, added_mass_W, added_inertia_Q; /* not in the paper: 0 by default */
+    /* derived by glider_derive(), so that the right-hand side does not divide by constants */
+    double tank_x_per_kg, inv_pump_time_constant;
 } GliderParams;
+
+/* Fill the derived fields of p; call after setting the parameters. */
+void glider_derive(GliderParams *p);
 
 /* Everything that follows from one state and one ballast command. */
 typedef struct {

@@ -26,9 +26,8 @@ void ode_init(OdeSolver *s, double rtol, double atol) {
     s->dim = ODE_DIM;
     s->rtol = rtol;
     s->atol = atol;
-    s->h = 0.0;
     s->err_old = 1e-4;
-    s->steps = s->rejected = s->rhs_evals = 0;
+    s->err_old_beta = pow(s->err_old, BETA);
 }
 
 static int all_finite(const double *v, int n) {
@@ -38,7 +37,9 @@ static int all_finite(const double *v, int n) {
 }
 
 static double error_scale(const OdeSolver *s, double a, double b) {
-    return s->atol + s->rtol * fmax(fabs(a), fabs(b));
+    a = fabs(a);
+    b = fabs(b);
+    return s->atol + s->rtol * (a > b ? a : b);  /* not fmax: that is a libm call in the hot loop */
 }
 
 /* Starting step from the size of y and y' (Hairer's heuristic, one extra evaluation). */
@@ -144,12 +145,15 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
         double fac11 = pow(err, 0.2 - 0.75 * BETA);
         if (err <= 1.0) {
             /* PI control: h_new = h * safety * err^-(0.2-0.75 beta) * err_old^beta */
-            double fac = fac11 / pow(s->err_old, BETA) / SAFETY;
+            double fac = fac11 / s->err_old_beta / SAFETY;
             fac = fmax(1.0 / FAC_MAX, fmin(1.0 / FAC_MIN, fac));
             double h_new = h / fac;
             if (rejected_last) h_new = fmin(h_new, h);
             /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
-            if (!landing) s->err_old = fmax(err, 1e-4);
+            if (!landing) {
+                s->err_old = fmax(err, 1e-4);
+                s->err_old_beta = pow(s->err_old, BETA);
+            }
             t = t_new;
             for (int i = 0; i < n; i++) {
                 y[i] = ynew[i];

@@ -19,6 +19,7 @@ typedef struct {
     double rtol, atol;  /* error scale atol + rtol * |y| per component */
     double h;           /* step the controller wants next; 0 lets ode_integrate choose */
     double err_old;     /* previous accepted error norm, for the PI controller */
+    double err_old_beta;/* err_old^beta, kept so that a step takes one pow() */
     long steps, rejected, rhs_evals;
     double fsal[ODE_DIM];  /* f(t_end, y) of the last call's last step */
     double fsal_t;

@@ -1,0 +1,217 @@
+"""Benchmark of the glider FMU: python bench/run.py [--quick]
+
+Every figure comes from this one run, on this machine: a Markdown table on stdout and
+bench/results.json. The mission is the paper's saw-tooth (harness/schedules.py) for one simulated
+hour at a 1 s communication step and the default tolerance, unless a row says otherwise.
+"""
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "bench"))
+
+from harness import fly  # noqa: E402
+from harness.schedules import PaperSchedule  # noqa: E402
+
+import scipy_baseline  # noqa: E402
+
+BUILD = REPO / "bench" / "build"
+HOUR = 3600.0
+
+
+def fmi_headers():
+    import fmpy
+    return str(Path(fmpy.__file__).parent / "c-code")
+
+
+def compile_driver():
+    BUILD.mkdir(parents=True, exist_ok=True)
+    exe = BUILD / "c_driver"
+    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-D_POSIX_C_SOURCE=200809L",
+                    "-I", fmi_headers(), "-I", str(REPO / "build/fmu/sources"), str(REPO / "bench/c_driver.c"),
+                    "-o", str(exe), "-ldl", "-lm"], check=True)
+    return exe
+
+
+def build_null_fmu():
+    """The glider FMU with a doStep that only advances time: what fmpy's loop costs by itself."""
+    folder = BUILD / "null_fmu"
+    if folder.exists():
+        shutil.rmtree(folder)
+    shutil.copytree(REPO / "build/fmu", folder)
+    sources = sorted(str(p) for p in (folder / "sources").glob("*.c"))
+    subprocess.run(["cc", "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", "-DGLIDER_BENCH_NULL_STEP",
+                    "-I", fmi_headers(), "-I", str(folder / "sources"), *sources,
+                    "-o", str(folder / "binaries/linux64/Glider.so"), "-lm"], check=True)
+    return folder
+
+
+def c_flight(driver, stop_time=HOUR, step=1.0, tolerance=0.0, repeat=5, trajectory=None):
+    command = [str(driver), str(REPO / "build/fmu/binaries/linux64/Glider.so"), "--stop-time", repr(stop_time),
+               "--step", repr(step), "--tolerance", repr(tolerance), "--repeat", str(repeat)]
+    if trajectory:
+        command += ["--trajectory", str(trajectory)]
+    return json.loads(subprocess.run(command, capture_output=True, text=True, check=True).stdout)
+
+
+def read_trajectory(path):
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return data["x"], data["z"]
+
+
+def best_time(function, repeat):
+    best, result = np.inf, None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def position_error(x, z, x_ref, z_ref):
+    return float(max(np.max(np.abs(x - x_ref)), np.max(np.abs(z - z_ref))))
+
+
+def machine():
+    model = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    compiler = subprocess.run(["cc", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+    return dict(cpu=model, cores=os.cpu_count(), python=platform.python_version(), compiler=compiler,
+                system=platform.platform())
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true", help="fewer repeats and a shorter scaling run (for a smoke test)")
+    args = parser.parse_args()
+    repeat = 2 if args.quick else 7
+    subprocess.run(["bash", str(REPO / "build.sh")], check=True, capture_output=True)
+    driver = compile_driver()
+    null_fmu = build_null_fmu()
+    schedule = PaperSchedule()
+    results = dict(machine=machine(), mission="paper saw-tooth, 1 simulated hour, 1 s communication step, "
+                                              "default tolerance (1e-8) unless stated")
+
+    # 1. C level
+    c = c_flight(driver, repeat=repeat * 3)
+    c["simulated_seconds_per_wall_second"] = HOUR / c["wall_time"]
+    c["ns_per_evaluation"] = 1e9 * c["wall_time"] / c["rhs_evaluations"]
+    results["c_level"] = c
+
+    # 2. fmpy level: the harness's loop (every output read at every step), real and null FMU
+    fmpy_rows = []
+    for step in (0.1, 1.0, 10.0):
+        real, flight = best_time(lambda: fly(schedule, HOUR, step), max(1, repeat // 2))
+        null, _ = best_time(lambda: fly(schedule, HOUR, step, fmu=null_fmu), max(1, repeat // 2))
+        c_step = c_flight(driver, step=step, repeat=repeat)
+        fmpy_rows.append(dict(step=step, fmpy_wall_time=real, null_fmu_wall_time=null,
+                              fmu_share=max(0.0, (real - null) / real), c_level_wall_time=c_step["wall_time"],
+                              x_end=float(flight["x"][-1]), z_end=float(flight["z"][-1])))
+    results["fmpy_level"] = fmpy_rows
+    fmpy_1s = next(r for r in fmpy_rows if r["step"] == 1.0)
+
+    # 4. work-precision (C level), and the reference every accuracy figure is measured against
+    reference_path = BUILD / "reference.csv"
+    c_flight(driver, tolerance=1e-13, repeat=1, trajectory=reference_path)
+    x_ref, z_ref = read_trajectory(reference_path)
+    work_precision = []
+    for tolerance in [10.0 ** -k for k in range(4, 13)]:
+        path = BUILD / "trajectory.csv"
+        run = c_flight(driver, tolerance=tolerance, repeat=repeat, trajectory=path)
+        x, z = read_trajectory(path)
+        work_precision.append(dict(tolerance=tolerance, max_position_error=position_error(x, z, x_ref, z_ref),
+                                   wall_time=run["wall_time"], rhs_evaluations=run["rhs_evaluations"]))
+    results["work_precision"] = work_precision
+    default = next(w for w in work_precision if w["tolerance"] == 1e-8)
+
+    # 3. SciPy baseline at equal accuracy: the loosest rtol whose error is no larger than ours
+    baseline = []
+    t_out = np.arange(0.0, HOUR + 0.5, 1.0)
+    for method in ("DOP853", "RK45"):
+        chosen = None
+        for rtol in [10.0 ** -(k / 2) for k in range(8, 25)]:
+            seconds, sol = best_time(lambda: scipy_baseline.fly(schedule, HOUR, method=method, rtol=rtol,
+                                                                atol=rtol, output_step=1.0), 1)
+            error = position_error(sol.y[0], sol.y[1], x_ref, z_ref)
+            chosen = dict(method=method, rtol=rtol, max_position_error=error, wall_time=seconds, rhs_evaluations=int(sol.nfev))
+            if error <= default["max_position_error"]:
+                break
+        seconds, _ = best_time(lambda: scipy_baseline.fly(schedule, HOUR, method=method, rtol=chosen["rtol"],
+                                                          atol=chosen["rtol"], output_step=1.0), max(1, repeat // 3))
+        chosen["wall_time"] = seconds
+        chosen["ratio_to_fmpy_1s"] = seconds / fmpy_1s["fmpy_wall_time"]
+        chosen["equal_accuracy"] = chosen["max_position_error"] <= default["max_position_error"]
+        baseline.append(chosen)
+    assert len(t_out) == len(x_ref)
+    results["scipy_baseline"] = baseline
+
+    # 5. scaling: separate processes, so that the peak memory is each mission's own
+    scaling = []
+    for hours in ((1, 10) if args.quick else (1, 10, 100)):
+        run = c_flight(driver, stop_time=hours * HOUR, repeat=1 if hours > 1 else repeat)
+        scaling.append(dict(hours=hours, wall_time=run["wall_time"], max_rss_kib=run["max_rss_kib"],
+                            wall_time_per_hour=run["wall_time"] / hours))
+    results["scaling"] = scaling
+
+    results["targets"] = dict(
+        c_level_1e6_simulated_seconds_per_second=c["simulated_seconds_per_wall_second"] >= 1e6,
+        fmu_at_most_a_quarter_of_fmpy_run_at_1s=fmpy_1s["fmu_share"] <= 0.25,
+        fmpy_20x_faster_than_scipy=all(b["ratio_to_fmpy_1s"] >= 20 for b in baseline),
+        default_tolerance_error_below_1e_6_m=default["max_position_error"] < 1e-6,
+    )
+    (REPO / "bench" / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+    print(markdown(results))
+
+
+def markdown(r):
+    m, c = r["machine"], r["c_level"]
+    lines = [f"Measured on {m['cpu']} ({m['cores']} cores), {m['compiler']}, Python {m['python']}.", "",
+             "| C level (FMI 2.0 API, no Python) | |", "|---|---|",
+             f"| wall time for 1 h | {c['wall_time'] * 1e3:.2f} ms |",
+             f"| simulated seconds per wall second | {c['simulated_seconds_per_wall_second']:.3g} |",
+             f"| integrator steps | {c['integrator_steps']:.0f} |",
+             f"| right-hand-side evaluations | {c['rhs_evaluations']:.0f} |",
+             f"| ns per evaluation (whole run / evaluations) | {c['ns_per_evaluation']:.0f} |", "",
+             "| communication step | fmpy run (harness loop) | same loop, null FMU | FMU's share | C level |",
+             "|---|---|---|---|---|"]
+    for row in r["fmpy_level"]:
+        lines.append(f"| {row['step']:g} s | {row['fmpy_wall_time'] * 1e3:.1f} ms | {row['null_fmu_wall_time'] * 1e3:.1f} ms "
+                     f"| {row['fmu_share']:.1%} | {row['c_level_wall_time'] * 1e3:.2f} ms |")
+    lines += ["", "| SciPy baseline (numpy + solve_ivp) | rtol = atol | position error | evaluations | wall time | ÷ fmpy run at 1 s |",
+              "|---|---|---|---|---|---|"]
+    for b in r["scipy_baseline"]:
+        lines.append(f"| {b['method']} | {b['rtol']:.1e} | {b['max_position_error']:.2e} m | {b['rhs_evaluations']} "
+                     f"| {b['wall_time']:.2f} s | {b['ratio_to_fmpy_1s']:.0f}× |")
+    lines += ["", "| tolerance | max position error over 1 h | C-level wall time | evaluations |", "|---|---|---|---|"]
+    for w in r["work_precision"]:
+        lines.append(f"| {w['tolerance']:.0e} | {w['max_position_error']:.2e} m | {w['wall_time'] * 1e3:.2f} ms "
+                     f"| {w['rhs_evaluations']:.0f} |")
+    lines += ["", "| mission | C-level wall time | per simulated hour | peak memory |", "|---|---|---|---|"]
+    for s in r["scaling"]:
+        lines.append(f"| {s['hours']} h | {s['wall_time'] * 1e3:.1f} ms | {s['wall_time_per_hour'] * 1e3:.2f} ms "
+                     f"| {s['max_rss_kib'] / 1024:.1f} MiB |")
+    lines += ["", "| target | met |", "|---|---|"]
+    for name, met in r["targets"].items():
+        lines.append(f"| {name.replace('_', ' ')} | {'yes' if met else 'no'} |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()
