@@ -16,7 +16,7 @@
     canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="glider_physics.c"/>
-      <File name="ode_dopri5.c"/>
+      <File name="ode.c"/>
       <File name="fmi2_glider.c"/>
     </SourceFiles>
   </ModelExchange>
@@ -31,7 +31,7 @@
     canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="glider_physics.c"/>
-      <File name="ode_dopri5.c"/>
+      <File name="ode.c"/>
       <File name="fmi2_glider.c"/>
     </SourceFiles>
   </CoSimulation>
@@ -152,8 +152,8 @@
     <!-- 27 --> <ScalarVariable name="Q0" valueReference="26" causality="parameter" variability="fixed" description="initial pitch rate">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- 28 --> <ScalarVariable name="tolerance" valueReference="27" causality="parameter" variability="fixed" description="relative (and absolute, in SI units) error tolerance of the internal Dormand-Prince 5(4) integrator">
-      <Real unit="1" min="0" max="0.1" start="1e-08"/>
+    <!-- 28 --> <ScalarVariable name="tolerance" valueReference="27" causality="parameter" variability="fixed" description="relative (and absolute, in SI units) error tolerance of the internal integrator (Dormand-Prince 5(4), switching to Rosenbrock-W ROS34PW2 where the flight is stiff); 1e-6 keeps the position within 1e-6 m over an hour">
+      <Real unit="1" min="0" max="0.1" start="1e-06"/>
     </ScalarVariable>
     <!-- 29 --> <ScalarVariable name="ballast_mass" valueReference="28" causality="input" variability="continuous" description="commanded water mass in the tank; the tank follows it at the pump rate; values outside [0, tank_capacity] are clamped with a warning">
       <Real unit="kg" min="0" start="2.2"/>
@@ -248,6 +248,9 @@
     <!-- 59 --> <ScalarVariable name="rhs_evaluations" valueReference="58" causality="output" variability="discrete" initial="calculated" description="evaluations of the right-hand side by the internal integrator since initialization (co-simulation)">
       <Real unit="1"/>
     </ScalarVariable>
+    <!-- 60 --> <ScalarVariable name="stiff_steps" valueReference="59" causality="output" variability="discrete" initial="calculated" description="of the integrator_steps, those taken by the Rosenbrock-W method on stiff stretches (co-simulation)">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -275,6 +278,7 @@
       <Unknown index="50"/>
       <Unknown index="58"/>
       <Unknown index="59"/>
+      <Unknown index="60"/>
     </Outputs>
     <Derivatives>
       <Unknown index="49"/>
@@ -315,6 +319,7 @@
       <Unknown index="56"/>
       <Unknown index="58"/>
       <Unknown index="59"/>
+      <Unknown index="60"/>
     </InitialUnknowns>
   </ModelStructure>
 

@@ -12,7 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 #include <time.h>
 
 #include "fmi2Functions.h"
@@ -67,11 +66,12 @@ int main(int argc, char **argv) {
     LOAD(fmi2ExitInitializationMode) LOAD(fmi2DoStep) LOAD(fmi2GetReal) LOAD(fmi2SetReal)
     LOAD(fmi2SetRealInputDerivatives) LOAD(fmi2FreeInstance)
     fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
-    const fmi2ValueReference out[] = {VR_x, VR_z, VR_theta, VR_speed, VR_integrator_steps, VR_rhs_evaluations};
+    const fmi2ValueReference out[] = {VR_x, VR_z, VR_theta, VR_speed, VR_integrator_steps, VR_rhs_evaluations,
+                                      VR_stiff_steps};
     const fmi2ValueReference in = VR_ballast_mass, tol_vr = VR_tolerance;
     const fmi2Integer order = 1;
     long n = lround(stop_time / step);
-    double best = INFINITY, result[6] = {0};
+    double best = INFINITY, result[7] = {0};
     double *track = trajectory ? (double *)malloc(sizeof(double) * 2 * (size_t)(n + 1)) : NULL;
     for (int r = 0; r < repeat; r++) {
         int record = track && r == repeat - 1;
@@ -97,7 +97,7 @@ int main(int argc, char **argv) {
                 elapsed_outside += now() - t0;
             }
         }
-        fmi2GetReal(c, out, 6, result);
+        fmi2GetReal(c, out, 7, result);
         fmi2FreeInstance(c);
         double elapsed = now() - start - elapsed_outside;
         if (elapsed < best) best = elapsed;
@@ -110,13 +110,19 @@ int main(int argc, char **argv) {
         fclose(file);
         free(track);
     }
-    struct rusage usage;
-    getrusage(RUSAGE_SELF, &usage);
+    /* Peak resident memory of this process image: VmHWM (getrusage's ru_maxrss would include
+     * what the parent process had before exec). */
+    long peak_kib = -1;
+    FILE *status = fopen("/proc/self/status", "r");
+    char line[256];
+    while (status && fgets(line, sizeof line, status))
+        if (sscanf(line, "VmHWM: %ld kB", &peak_kib) == 1) break;
+    if (status) fclose(status);
     printf("{\"stop_time\": %.17g, \"step\": %.17g, \"tolerance\": %.17g, \"repeat\": %d, \"wall_time\": %.9g, "
            "\"x\": %.17g, \"z\": %.17g, \"theta\": %.17g, \"speed\": %.17g, \"integrator_steps\": %.0f, "
-           "\"rhs_evaluations\": %.0f, \"max_rss_kib\": %ld}\n",
+           "\"rhs_evaluations\": %.0f, \"stiff_steps\": %.0f, \"max_rss_kib\": %ld}\n",
            stop_time, step, tolerance, repeat, best, result[0], result[1], result[2], result[3], result[4], result[5],
-           usage.ru_maxrss);
+           result[6], peak_kib);
     dlclose(lib);
     return 0;
 }

@@ -107,7 +107,7 @@ def main():
     null_fmu = build_null_fmu()
     schedule = PaperSchedule()
     results = dict(machine=machine(), mission="paper saw-tooth, 1 simulated hour, 1 s communication step, "
-                                              "default tolerance (1e-8) unless stated")
+                                              "default tolerance unless stated")
 
     # 1. C level
     c = c_flight(driver, repeat=repeat * 3)
@@ -139,7 +139,9 @@ def main():
         work_precision.append(dict(tolerance=tolerance, max_position_error=position_error(x, z, x_ref, z_ref),
                                    wall_time=run["wall_time"], rhs_evaluations=run["rhs_evaluations"]))
     results["work_precision"] = work_precision
-    default = next(w for w in work_precision if w["tolerance"] == 1e-8)
+    from harness.fmu import parameter_defaults
+    default_tolerance = parameter_defaults()["tolerance"]
+    default = min(work_precision, key=lambda w: abs(np.log(w["tolerance"] / default_tolerance)))
 
     # 3. SciPy baseline at equal accuracy: the loosest rtol whose error is no larger than ours
     baseline = []
@@ -186,7 +188,7 @@ def markdown(r):
              "| C level (FMI 2.0 API, no Python) | |", "|---|---|",
              f"| wall time for 1 h | {c['wall_time'] * 1e3:.2f} ms |",
              f"| simulated seconds per wall second | {c['simulated_seconds_per_wall_second']:.3g} |",
-             f"| integrator steps | {c['integrator_steps']:.0f} |",
+             f"| integrator steps (of them Rosenbrock) | {c['integrator_steps']:.0f} ({c['stiff_steps']:.0f}) |",
              f"| right-hand-side evaluations | {c['rhs_evaluations']:.0f} |",
              f"| ns per evaluation (whole run / evaluations) | {c['ns_per_evaluation']:.0f} |", "",
              "| communication step | fmpy run (harness loop) | same loop, null FMU | FMU's share | C level |",

@@ -13,7 +13,7 @@
 
 #include "fmi2Functions.h"
 #include "glider_physics.h"
-#include "ode_dopri5.h"
+#include "ode.h"
 #include "variable_table.h"
 
 /* Compile-time check: modelDescription.xml and glider_physics.h agree on the continuous states. */
@@ -217,6 +217,7 @@ static void compute_outputs(Instance *inst) {
     v[VR_mechanical_energy] = inv.mechanical_energy;
     v[VR_integrator_steps] = (double)k->solver.steps;
     v[VR_rhs_evaluations] = (double)k->solver.rhs_evals;
+    v[VR_stiff_steps] = (double)k->solver.stiff_steps;
     k->outputs_stale = 0;
 }
 
@@ -610,7 +611,9 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
         : (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED);
     unsigned mode = (unsigned)k->mode;
     if (!(mode & allowed_modes) || (mode & (mode - 1))) return "its instance state is not one of this interface type";
-    if (k->solver.dim != 0 && k->solver.dim != GLIDER_N_STATES) return "its integrator is not this model's";
+    if ((k->solver.dim != 0 && k->solver.dim != GLIDER_N_STATES) ||
+        (k->solver.method != ODE_DOPRI5 && k->solver.method != ODE_ROS34PW2))
+        return "its integrator is not this model's";
     for (int i = 0; i < N_VARIABLES; i++)
         if (!isfinite(k->values[i])) return "it holds a non-finite value";
     for (int i = 0; i < GLIDER_N_STATES; i++)
@@ -743,7 +746,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
     OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps,
-                                     !k->input_changed);
+                                     !k->input_changed, k->command_rate == 0.0);
     k->input_changed = 0;
     k->outputs_stale = 1;
     if (result != ODE_OK) {

@@ -1,8 +1,9 @@
 """The trajectory is the model's, not the integrator's or the master's."""
 
 import numpy as np
+import pytest
 
-from harness import fly
+from harness import fly, parameter_defaults
 
 
 def staircase(t, outputs):
@@ -33,14 +34,20 @@ def test_error_converges_as_the_tolerance_shrinks(fmu):
     assert np.all(errors < 1000 * decades), errors / decades  # metres over 1000 s of flight
 
 
-def test_communication_steps_from_10_ms_to_100_s_agree(fmu):
-    runs = {h: fly(staircase, 1000, h, fmu=fmu) for h in (0.01, 1.0, 100.0)}
+DEFAULT_TOLERANCE = parameter_defaults()["tolerance"]
+
+
+@pytest.mark.parametrize("tolerance", [DEFAULT_TOLERANCE, 1e-8])
+def test_communication_steps_from_10_ms_to_100_s_agree(fmu, tolerance):
+    """Within the tolerance: positions to tolerance x distance flown, angles and speed to 10 x tolerance."""
+    runs = {h: fly(staircase, 1000, h, dict(tolerance=tolerance), fmu) for h in (0.01, 1.0, 100.0)}
     coarse = runs[100.0]
+    distance = np.max(np.abs(coarse["x"]))
     for h, run in runs.items():
         every = int(round(100.0 / h))
-        assert position_error(run, coarse, every) < 2e-5, h
+        assert position_error(run, coarse, every) < tolerance * distance, h
         for name in ("theta", "speed", "tank_mass"):
-            assert np.max(np.abs(run[name][::every] - coarse[name])) < 1e-7, (h, name)
+            assert np.max(np.abs(run[name][::every] - coarse[name])) < 10 * tolerance, (h, name)
 
 
 def test_a_single_long_communication_step_works(fmu):
@@ -50,13 +57,15 @@ def test_a_single_long_communication_step_works(fmu):
     assert abs(one_step["z"][-1] - fine["z"][-1]) < 2e-5
 
 
-def test_ramps_passed_as_input_derivatives_make_the_paper_flight_independent_of_the_step(fmu):
+@pytest.mark.parametrize("tolerance", [DEFAULT_TOLERANCE, 1e-8])
+def test_ramps_passed_as_input_derivatives_make_the_paper_flight_independent_of_the_step(fmu, tolerance):
     from harness.schedules import PaperSchedule
-    runs = {h: fly(PaperSchedule(), 2000, h, fmu=fmu) for h in (0.1, 1.0, 10.0)}
+    runs = {h: fly(PaperSchedule(), 2000, h, dict(tolerance=tolerance), fmu) for h in (0.1, 1.0, 10.0)}
+    distance = np.max(np.abs(runs[10.0]["x"]))
     for h in (0.1, 1.0):
         every = int(round(10.0 / h))
-        assert position_error(runs[h], runs[10.0], every) < 1e-8, h
+        assert position_error(runs[h], runs[10.0], every) < tolerance * distance, h
     # while the same schedule as a staircase of 10 s steps is a different flight
     staircase = PaperSchedule()
-    held = fly(lambda t, outputs: staircase(t), 2000, 10.0, fmu=fmu)
+    held = fly(lambda t, outputs: staircase(t), 2000, 10.0, dict(tolerance=tolerance), fmu)
     assert position_error(held, runs[10.0]) > 0.1

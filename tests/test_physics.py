@@ -93,13 +93,13 @@ def test_pitch_pendulum_period_matches_the_rigid_body_formula(fmu):
 ])
 def test_constant_ballast_converges_to_the_steady_glide_of_the_force_balance(fmu, ballast, params):
     trim = steady_glide(ballast, params)
-    r = fly(constant(ballast), 1200, 1.0, params, fmu)
+    r = fly(constant(ballast), 1200, 1.0, dict(params, tolerance=1e-10), fmu)  # physics, not numerics
     end = r[-1]
     assert end["speed"] == pytest.approx(trim.speed, abs=1e-7)
     assert end["alpha"] == pytest.approx(trim.alpha, abs=1e-7)
     assert end["theta"] == pytest.approx(trim.theta, abs=1e-7)
     assert end["glide_path_angle"] == pytest.approx(trim.glide_path_angle, abs=1e-7)
-    assert abs(end["Q"]) < 1e-8  # at the integrator's tolerance
+    assert abs(end["Q"]) < 1e-9
     # heavy dives nose down, light climbs nose up with the default tank
     if not params:
         assert np.sign(trim.glide_path_angle) == np.sign(trim.theta) == -np.sign(ballast - NEUTRAL)

@@ -494,18 +494,20 @@ static void case_rollback_after_discard(void) {
     fmi2Component c = new_instance("rollback", fmi2CoSimulation, &callbacks);
     api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
     api.fmi2EnterInitializationMode(c);
-    set(c, VR_max_integrator_steps, 1000.0);
+    set(c, VR_max_integrator_steps, 50.0);
     api.fmi2ExitInitializationMode(c);
     fly(c, 0, 10, 1.0);
     fmi2FMUstate saved = NULL;
     api.fmi2GetFMUstate(c, &saved);
     api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){"logStatusDiscard"});
-    /* A step far too long for the step budget fails; the master rolls back and takes shorter ones. */
-    fmi2Status status = api.fmi2DoStep(c, 10, 1e12, fmi2False);
-    EXPECT(status == fmi2Discard, "an endless step returned %d", (int)status);
+    /* An inflection is a transient that takes more than 50 integrator steps in 100 s: the step
+     * fails on its budget, the master rolls back and takes shorter ones. */
+    set(c, VR_ballast_mass, 0.56);
+    fmi2Status status = api.fmi2DoStep(c, 10, 100.0, fmi2False);
+    EXPECT(status == fmi2Discard, "an over-budget step returned %d", (int)status);
     EXPECT_MESSAGE_CONTAINS("more steps than allowed");
     EXPECT_STATUS(api.fmi2SetFMUstate(c, saved), fmi2OK);
-    EXPECT_STATUS(api.fmi2DoStep(c, 10, 10.0, fmi2False), fmi2OK);
+    EXPECT_STATUS(api.fmi2DoStep(c, 10, 1.0, fmi2False), fmi2OK);
     api.fmi2FreeInstance(c);
 }
 
@@ -656,7 +658,10 @@ static void case_model_exchange(void) {
     EXPECT_STATUS(api.fmi2EnterEventMode(c), fmi2OK);
     EXPECT_STATUS(api.fmi2Terminate(c), fmi2OK);
     api.fmi2FreeInstance(c);
-    fmi2Component s = initialized_cs("cs");
+    fmi2Component s = new_instance("cs", fmi2CoSimulation, &callbacks);
+    api.fmi2SetupExperiment(s, fmi2True, 1e-10, 0, fmi2False, 0);  /* a reference for the hand-made RK4 */
+    api.fmi2EnterInitializationMode(s);
+    api.fmi2ExitInitializationMode(s);
     api.fmi2DoStep(s, 0, 100, fmi2True);
     probe(s, cs);
     api.fmi2FreeInstance(s);

@@ -1,0 +1,361 @@
+#include "ode.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------ Dormand-Prince 5(4) */
+
+static const double C2 = 1.0 / 5, C3 = 3.0 / 10, C4 = 4.0 / 5, C5 = 8.0 / 9;
+static const double A21 = 1.0 / 5;
+static const double A31 = 3.0 / 40, A32 = 9.0 / 40;
+static const double A41 = 44.0 / 45, A42 = -56.0 / 15, A43 = 32.0 / 9;
+static const double A51 = 19372.0 / 6561, A52 = -25360.0 / 2187, A53 = 64448.0 / 6561, A54 = -212.0 / 729;
+static const double A61 = 9017.0 / 3168, A62 = -355.0 / 33, A63 = 46732.0 / 5247, A64 = 49.0 / 176,
+                    A65 = -5103.0 / 18656;
+static const double A71 = 35.0 / 384, A73 = 500.0 / 1113, A74 = 125.0 / 192, A75 = -2187.0 / 6784,
+                    A76 = 11.0 / 84;
+/* Difference between the 5th and the embedded 4th order weights. */
+static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200,
+                    E6 = 22.0 / 525, E7 = -1.0 / 40;
+static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.04;
+/* Hairer's DOPRI5 calls a step stiff when h |lambda| > 3.25, its real stability boundary being
+ * near 3.3; for the glider's complex heave-pitch pair the controller settles near h |lambda| = 3,
+ * so a step above 2.8 is one held by stability. */
+static const double STIFF_H_LAMBDA = 2.8;
+static const int STIFF_VOTES = 15;
+
+/* ------------------------------------------------------------------ ROS34PW2 */
+
+#define STAGES 4
+static const double GAMMA = 4.3586652150845900e-01;
+static const double RA[STAGES][STAGES] = {
+    {0, 0, 0, 0},
+    {8.7173304301691801e-01, 0, 0, 0},
+    {8.4457060015369423e-01, -1.1299064236484185e-01, 0, 0},
+    {0, 0, 1.0, 0},
+};
+static const double RG[STAGES][STAGES] = {
+    {0, 0, 0, 0},
+    {-8.7173304301691801e-01, 0, 0, 0},
+    {-9.0338057013044082e-01, 5.4180672388095326e-02, 0, 0},
+    {2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, 0},
+};
+static const double RB[STAGES] = {2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00,
+                                  4.3586652150845900e-01};
+static const double RB_EMBEDDED[STAGES] = {3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01,
+                                           2.1793326075422950e-01};
+static const double ROS_FAC_MAX = 6.0;
+/* A W-method keeps its order with an old Jacobian; a fresh one this often keeps it stable. */
+static const int JACOBIAN_MAX_AGE = 20;
+static const int ACCURACY_VOTES = 3;
+
+/* ------------------------------------------------------------------ shared */
+
+void ode_init(OdeSolver *s, double rtol, double atol) {
+    memset(s, 0, sizeof *s);
+    s->dim = ODE_DIM;
+    s->rtol = rtol;
+    s->atol = atol;
+    s->method = ODE_DOPRI5;
+    s->err_old = 1e-4;
+    s->err_old_beta = pow(s->err_old, BETA);
+    s->jacobian_age = -1;
+}
+
+static int all_finite(const double *v) {
+    for (int i = 0; i < ODE_DIM; i++)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static double error_scale(const OdeSolver *s, double a, double b) {
+    a = fabs(a);
+    b = fabs(b);
+    return s->atol + s->rtol * (a > b ? a : b);  /* not fmax: that is a libm call in the hot loop */
+}
+
+/* Starting step from the size of y and y' (Hairer's heuristic, one extra evaluation). */
+static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const double *y, const double *f0,
+                           double span) {
+    double d0 = 0, d1 = 0, y1[ODE_DIM], f1[ODE_DIM];
+    for (int i = 0; i < ODE_DIM; i++) {
+        double sc = error_scale(s, y[i], y[i]);
+        d0 += (y[i] / sc) * (y[i] / sc);
+        d1 += (f0[i] / sc) * (f0[i] / sc);
+    }
+    d0 = sqrt(d0 / ODE_DIM);
+    d1 = sqrt(d1 / ODE_DIM);
+    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+    h0 = fmin(h0, span);  /* only for the trial evaluation below */
+    for (int i = 0; i < ODE_DIM; i++) y1[i] = y[i] + h0 * f0[i];
+    f(ctx, t + h0, y1, f1);
+    s->rhs_evals++;
+    double d2 = 0;
+    for (int i = 0; i < ODE_DIM; i++) {
+        double di = (f1[i] - f0[i]) / error_scale(s, y[i], y[i]);
+        d2 += di * di;
+    }
+    d2 = sqrt(d2 / ODE_DIM) / h0;
+    double dmax = fmax(d1, d2);
+    double h1 = (dmax <= 1e-15) ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / dmax, 1.0 / 5);
+    /* Not cut to the span: a short first communication step must not shrink the steps after it. */
+    return fmin(100 * fmax(h0, 1e-6), h1);
+}
+
+/* One Dormand-Prince step from (t, y) with k1 = f(t, y): ynew, k7 = f(t_new, ynew), the error
+ * norm, and the estimate of h |lambda| (0 if it cannot be formed). */
+static double dopri5_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double t_new, double h, const double *y,
+                          const double *k1, double *ynew, double *k7, double *h_lambda) {
+    double k2[ODE_DIM], k3[ODE_DIM], k4[ODE_DIM], k5[ODE_DIM], k6[ODE_DIM], yt[ODE_DIM];
+    for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * A21 * k1[i];
+    f(ctx, t + C2 * h, yt, k2);
+    for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+    f(ctx, t + C3 * h, yt, k3);
+    for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+    f(ctx, t + C4 * h, yt, k4);
+    for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+    f(ctx, t + C5 * h, yt, k5);
+    for (int i = 0; i < ODE_DIM; i++)
+        yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+    f(ctx, t_new, yt, k6);
+    for (int i = 0; i < ODE_DIM; i++)
+        ynew[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+    f(ctx, t_new, ynew, k7);  /* first stage of the next step (FSAL) */
+    s->rhs_evals += 6;
+    double err = 0.0, num = 0.0, den = 0.0;
+    for (int i = 0; i < ODE_DIM; i++) {
+        double e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        double r = e / error_scale(s, y[i], ynew[i]);
+        err += r * r;
+        num += (k7[i] - k6[i]) * (k7[i] - k6[i]);
+        den += (ynew[i] - yt[i]) * (ynew[i] - yt[i]);
+    }
+    *h_lambda = den > 0.0 ? h * sqrt(num / den) : 0.0;
+    return sqrt(err / ODE_DIM);  /* NaN or infinity anywhere makes it non-finite */
+}
+
+static void forward_jacobian(OdeSolver *s, OdeRhs f, void *ctx, double t, const double *y, const double *f0) {
+    double yp[ODE_DIM], fp[ODE_DIM];
+    memcpy(yp, y, sizeof yp);
+    for (int j = 0; j < ODE_DIM; j++) {
+        double delta = sqrt(DBL_EPSILON) * fmax(fabs(y[j]), 1.0);
+        yp[j] = y[j] + delta;
+        f(ctx, t, yp, fp);
+        yp[j] = y[j];
+        for (int i = 0; i < ODE_DIM; i++) s->jacobian[i][j] = (fp[i] - f0[i]) / delta;
+    }
+    s->rhs_evals += ODE_DIM;
+    s->jacobian_age = 0;
+}
+
+/* LU with partial pivoting of W = I - h gamma J; 0 if W is singular. */
+static int factor(const OdeSolver *s, double h, double lu[ODE_DIM][ODE_DIM], int pivot[ODE_DIM]) {
+    for (int i = 0; i < ODE_DIM; i++)
+        for (int j = 0; j < ODE_DIM; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[i][j];
+    for (int k = 0; k < ODE_DIM; k++) {
+        int p = k;
+        for (int i = k + 1; i < ODE_DIM; i++)
+            if (fabs(lu[i][k]) > fabs(lu[p][k])) p = i;
+        pivot[k] = p;
+        if (!(fabs(lu[p][k]) > 0.0)) return 0;
+        for (int j = 0; j < ODE_DIM && p != k; j++) {
+            double tmp = lu[k][j];
+            lu[k][j] = lu[p][j];
+            lu[p][j] = tmp;
+        }
+        for (int i = k + 1; i < ODE_DIM; i++) {
+            double m = lu[i][k] /= lu[k][k];
+            for (int j = k + 1; j < ODE_DIM; j++) lu[i][j] -= m * lu[k][j];
+        }
+    }
+    return 1;
+}
+
+static void solve(double lu[ODE_DIM][ODE_DIM], const int pivot[ODE_DIM], double *b) {
+    for (int k = 0; k < ODE_DIM; k++) {
+        double tmp = b[pivot[k]];
+        b[pivot[k]] = b[k];
+        b[k] = tmp;
+        for (int i = k + 1; i < ODE_DIM; i++) b[i] -= lu[i][k] * b[k];
+    }
+    for (int i = ODE_DIM - 1; i >= 0; i--) {
+        for (int j = i + 1; j < ODE_DIM; j++) b[i] -= lu[i][j] * b[j];
+        b[i] /= lu[i][i];
+    }
+}
+
+/* One ROS34PW2 step (Hairer and Wanner's form, Solving ODEs II, IV.7):
+ * (I - h gamma J) k_i = h f(t + c_i h, y + sum_j A_ij k_j) + h J sum_j G_ij k_j + h^2 gamma_i f_t.
+ * Returns the error norm, or NaN if W is singular. */
+static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double h, const double *y,
+                            const double *f0, const double *ft, double *ynew) {
+    double k[STAGES][ODE_DIM], yt[ODE_DIM], lu[ODE_DIM][ODE_DIM];
+    int pivot[ODE_DIM];
+    if (!factor(s, h, lu, pivot)) return NAN;
+    for (int st = 0; st < STAGES; st++) {
+        double c = 0.0, g = GAMMA, jv_in[ODE_DIM] = {0};
+        memcpy(yt, y, sizeof yt);
+        for (int j = 0; j < st; j++) {
+            c += RA[st][j];
+            g += RG[st][j];
+            for (int i = 0; i < ODE_DIM; i++) {
+                yt[i] += RA[st][j] * k[j][i];
+                jv_in[i] += RG[st][j] * k[j][i];
+            }
+        }
+        if (st == 0) {
+            memcpy(k[0], f0, sizeof k[0]);
+        } else {
+            f(ctx, t + c * h, yt, k[st]);
+            s->rhs_evals++;
+        }
+        for (int i = 0; i < ODE_DIM; i++) {
+            double jv = 0.0;
+            for (int j = 0; j < ODE_DIM && st > 0; j++) jv += s->jacobian[i][j] * jv_in[j];
+            k[st][i] = h * (k[st][i] + jv) + h * h * g * ft[i];
+        }
+        solve(lu, pivot, k[st]);
+    }
+    double err = 0.0;
+    for (int i = 0; i < ODE_DIM; i++) {
+        double y1 = y[i], e = 0.0;
+        for (int st = 0; st < STAGES; st++) {
+            y1 += RB[st] * k[st][i];
+            e += (RB[st] - RB_EMBEDDED[st]) * k[st][i];
+        }
+        ynew[i] = y1;
+        double r = e / error_scale(s, y[i], y1);
+        err += r * r;
+    }
+    return sqrt(err / ODE_DIM);
+}
+
+/* ------------------------------------------------------------------ the driver */
+
+OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double *y, double t_end,
+                        long max_steps, int rhs_unchanged, int rhs_autonomous) {
+    double f0[ODE_DIM], f_new[ODE_DIM], ynew[ODE_DIM], ft[ODE_DIM];
+    double t = *t_io;
+
+    /* The last evaluation of the previous call is this call's first (FSAL), unless the
+     * caller changed the right-hand side (an input) in between. */
+    if (rhs_unchanged && s->fsal_valid && s->fsal_t == t) {
+        memcpy(f0, s->fsal, sizeof f0);
+    } else {
+        f(ctx, t, y, f0);
+        s->rhs_evals++;
+        s->jacobian_age = -1;  /* linearize afresh */
+    }
+    if (!all_finite(f0)) return ODE_NOT_FINITE;
+    if (s->h <= 0.0) s->h = initial_step(s, f, ctx, t, y, f0, t_end - t);
+
+    int rejected_last = 0;
+    int ft_valid = 0;  /* ft belongs to the current (t, y) */
+    for (long step = 0; t < t_end; step++) {
+        if (step >= max_steps) {
+            *t_io = t;
+            return ODE_TOO_MANY_STEPS;
+        }
+        double h_min = 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(t_end));
+        if (s->h < h_min) {
+            *t_io = t;
+            return ODE_STEP_TOO_SMALL;
+        }
+        /* Cut the step to land on t_end, but remember the step the controller wanted. */
+        double h = s->h;
+        int landing = 0;
+        if (t + 1.01 * h >= t_end) {
+            h = t_end - t;
+            landing = 1;
+        }
+        double t_new = landing ? t_end : t + h;
+        double err, h_lambda = 0.0, fac;
+        if (s->method == ODE_DOPRI5) {
+            err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda);
+            double fac11 = isfinite(err) ? pow(err, 0.2 - 0.75 * BETA) : 1.0 / FAC_MIN;
+            /* PI control: h_new = h * safety * err^-(0.2-0.75 beta) * err_old^beta; rejected: I only */
+            fac = err <= 1.0 ? fmax(FAC_MIN, fmin(FAC_MAX, SAFETY * s->err_old_beta / fac11))
+                             : 1.0 / fmin(1.0 / FAC_MIN, fac11 / SAFETY);
+        } else {
+            if (s->jacobian_age < 0 || s->jacobian_age >= JACOBIAN_MAX_AGE || rejected_last)
+                forward_jacobian(s, f, ctx, t, y, f0);
+            if (!ft_valid) {
+                if (rhs_autonomous) {
+                    memset(ft, 0, sizeof ft);
+                } else {
+                    double dt = sqrt(DBL_EPSILON) * fmax(fabs(t), 1.0), fp[ODE_DIM];
+                    f(ctx, t + dt, y, fp);
+                    s->rhs_evals++;
+                    for (int i = 0; i < ODE_DIM; i++) ft[i] = (fp[i] - f0[i]) / dt;
+                }
+                ft_valid = 1;
+            }
+            err = ros34pw2_step(s, f, ctx, t, h, y, f0, ft, ynew);
+            if (isfinite(err) && err <= 1.0) {
+                f(ctx, t_new, ynew, f_new);
+                s->rhs_evals++;
+                if (!all_finite(f_new)) err = NAN;
+            }
+            /* h_new = h * safety * err^(-1/3): the embedded solution is of order 2 */
+            fac = isfinite(err) ? fmin(ROS_FAC_MAX, fmax(FAC_MIN, SAFETY * pow(fmax(err, 1e-10), -1.0 / 3.0)))
+                                : FAC_MIN;
+        }
+        if (!isfinite(err) || err > 1.0) {  /* rejected, or NaN or infinity anywhere: retry smaller */
+            s->h = h * (isfinite(err) ? fac : FAC_MIN);
+            s->rejected++;
+            rejected_last = 1;
+            continue;
+        }
+        double h_new = h * (rejected_last ? fmin(fac, 1.0) : fac);
+        if (s->method == ODE_DOPRI5 && !landing) {
+            /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
+            s->err_old = fmax(err, 1e-4);
+            s->err_old_beta = pow(s->err_old, BETA);
+        }
+        t = t_new;
+        memcpy(y, ynew, sizeof ynew);
+        memcpy(f0, f_new, sizeof f0);
+        ft_valid = 0;
+        s->steps++;
+        /* A step cut short to land says little about the next one: keep the wanted size. */
+        s->h = landing ? fmax(h_new, s->h) : h_new;
+        rejected_last = 0;
+
+        if (s->method == ODE_DOPRI5) {
+            s->stiff_votes = (!landing && h_lambda > STIFF_H_LAMBDA) ? s->stiff_votes + 1 : landing ? s->stiff_votes : 0;
+            if (s->stiff_votes >= STIFF_VOTES) {  /* held by stability: the Rosenbrock method goes further */
+                s->method = ODE_ROS34PW2;
+                s->h_stiff = h;
+                s->stiff_votes = 0;
+                s->accuracy_votes = 0;
+                s->jacobian_age = -1;
+            }
+        } else {
+            s->stiff_steps++;
+            s->jacobian_age++;
+            s->accuracy_votes = s->h < s->h_stiff ? s->accuracy_votes + 1 : 0;
+            if (s->accuracy_votes >= ACCURACY_VOTES) {  /* held by accuracy: back to the 5th order */
+                s->method = ODE_DOPRI5;
+                s->accuracy_votes = 0;
+                s->err_old = 1e-4;
+                s->err_old_beta = pow(s->err_old, BETA);
+            }
+        }
+    }
+    memcpy(s->fsal, f0, sizeof s->fsal);
+    s->fsal_t = t_end;
+    s->fsal_valid = 1;
+    *t_io = t_end;
+    return ODE_OK;
+}
+
+const char *ode_status_message(OdeStatus status) {
+    switch (status) {
+        case ODE_OK: return "ok";
+        case ODE_STEP_TOO_SMALL: return "the integrator step fell below its minimum (the solution diverges)";
+        case ODE_NOT_FINITE: return "the model produced a non-finite derivative";
+        case ODE_TOO_MANY_STEPS: return "the integrator needed more steps than allowed for this communication step";
+    }
+    return "unknown integrator status";
+}

@@ -1,0 +1,67 @@
+/*
+ * The FMU's integrator, written for co-simulation: it lands exactly on the end
+ * of each integration call and keeps the step size it wanted for the next one.
+ * No allocation: the work arrays live in OdeSolver or on the stack.
+ *
+ * Two methods share one error norm, and the integrator switches between them the
+ * way LSODA switches between Adams and BDF:
+ * - Dormand-Prince 5(4) with a PI controller (Hairer, Norsett and Wanner, Solving
+ *   ODEs I, II.4-II.5) for transients. It watches its own stability (the h*lambda
+ *   estimate of Hairer's DOPRI5); when the step has been held by stability, not
+ *   accuracy, for STIFF_VOTES steps in a row (on a steady glide the heave and pitch
+ *   modes, about -7/s, cap it near 0.45 s) it hands over to
+ * - ROS34PW2, the Rosenbrock-W method of Rang and Angermann (BIT 45, 2005): order 3
+ *   with an embedded order 2, L-stable, stiffly accurate; as a W-method it keeps
+ *   its order with an old Jacobian, so one finite-difference Jacobian serves many
+ *   steps. When its step falls below the step at which Dormand-Prince went stiff,
+ *   accuracy rules again and Dormand-Prince takes over.
+ */
+#ifndef ODE_H
+#define ODE_H
+
+#include "glider_physics.h"
+
+/* The dimension is fixed at compile time so that the stage loops unroll. */
+#define ODE_DIM GLIDER_N_STATES
+
+typedef void (*OdeRhs)(void *context, double t, const double *y, double *dydt);
+
+typedef enum { ODE_DOPRI5 = 0, ODE_ROS34PW2 = 1 } OdeMethod;
+
+typedef struct {
+    int dim;            /* ODE_DIM, kept so that a restored state can be checked */
+    double rtol, atol;  /* error scale atol + rtol * |y| per component */
+    double h;           /* step the controller wants next; 0 lets ode_integrate choose */
+    OdeMethod method;   /* the method in use */
+    int stiff_votes;    /* consecutive Dormand-Prince steps held by stability */
+    int accuracy_votes; /* consecutive Rosenbrock steps below h_stiff */
+    double h_stiff;     /* the Dormand-Prince step when it went stiff */
+    double err_old;     /* previous accepted error norm, for the PI controller */
+    double err_old_beta;/* err_old^beta, kept so that a step takes one pow() */
+    long steps, rejected, rhs_evals, stiff_steps;
+    double fsal[ODE_DIM];  /* f(t_end, y) of the last call's last step */
+    double fsal_t;
+    int fsal_valid;
+    double jacobian[ODE_DIM][ODE_DIM];  /* for the Rosenbrock method, reused */
+    int jacobian_age;                   /* steps it has served; < 0: none */
+} OdeSolver;
+
+typedef enum {
+    ODE_OK = 0,
+    ODE_STEP_TOO_SMALL,   /* the error test kept failing down to roundoff: diverging */
+    ODE_NOT_FINITE,       /* the right-hand side produced NaN or infinity */
+    ODE_TOO_MANY_STEPS
+} OdeStatus;
+
+void ode_init(OdeSolver *s, double rtol, double atol);
+
+/* Advance y from *t to t_end (> *t). On failure *t and y hold the last accepted point.
+ * rhs_unchanged: f is the function of the previous call (no input changed in between),
+ * so the last evaluation of that call is this call's first and the Jacobian still holds.
+ * rhs_autonomous: f does not depend on t (the Rosenbrock method then needs no df/dt). */
+OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *context, double *t, double *y,
+                        double t_end, long max_steps, int rhs_unchanged, int rhs_autonomous);
+
+const char *ode_status_message(OdeStatus status);
+
+#endif
