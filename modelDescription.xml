@@ -239,7 +239,7 @@
     <!-- 56 --> <ScalarVariable name="der_angular_momentum_CB" valueReference="55" causality="local" variability="continuous" initial="calculated" description="time derivative of angular_momentum_CB">
       <Real unit="N.m" derivative="53"/>
     </ScalarVariable>
-    <!-- 57 --> <ScalarVariable name="max_integrator_steps" valueReference="56" causality="parameter" variability="fixed" description="most integrator steps one fmi2DoStep may take (about 0.5 s of flight each); a longer step ends with fmi2Discard so that no call can hang">
+    <!-- 57 --> <ScalarVariable name="max_integrator_steps" valueReference="56" causality="parameter" variability="fixed" description="most integrator steps one fmi2DoStep may take; a step that needs more ends with fmi2Discard, so that no call can hang">
       <Real unit="1" min="1" max="1e9" start="2000000.0"/>
     </ScalarVariable>
     <!-- 58 --> <ScalarVariable name="integrator_steps" valueReference="57" causality="output" variability="discrete" initial="calculated" description="accepted steps of the internal integrator since initialization (co-simulation)">

@@ -23,12 +23,13 @@ static void paper_schedule(double t, double *value, double *rate) {
     double phase = fmod(t, period);
     if (phase < dive) { *value = heavy; *rate = 0; return; }
     phase -= dive;
-    if (phase < ramp) { *rate = (light - heavy) / ramp; *value = heavy + *rate * phase; return; }
+    /* the same arithmetic as PaperSchedule, so that both fly bit-identical missions */
+    if (phase < ramp) { *rate = (light - heavy) / ramp; *value = heavy + (light - heavy) * phase / ramp; return; }
     phase -= ramp;
     if (phase < climb) { *value = light; *rate = 0; return; }
     phase -= climb;
     *rate = (heavy - light) / ramp;
-    *value = light + *rate * phase;
+    *value = light + (heavy - light) * phase / ramp;
 }
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,

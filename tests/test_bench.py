@@ -1,0 +1,46 @@
+"""The benchmark measures the real model: its C driver flies the same mission as fmpy, and its
+SciPy baseline is the same equations. (Timing is measured in bench/run.py, never asserted here.)"""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import FMI_HEADERS, REPO
+from harness import fly
+from harness.schedules import PaperSchedule
+
+sys.path.insert(0, str(REPO / "bench"))
+import scipy_baseline  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def c_driver(fmu, tmp_path_factory):
+    exe = tmp_path_factory.mktemp("bench") / "c_driver"
+    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-D_POSIX_C_SOURCE=200809L",
+                    "-I", FMI_HEADERS, "-I", str(REPO / "build/fmu/sources"), str(REPO / "bench/c_driver.c"),
+                    "-o", str(exe), "-ldl", "-lm"], check=True)
+    return exe
+
+
+@pytest.mark.parametrize("step", [1.0, 10.0])
+def test_c_driver_flies_the_same_mission_as_fmpy(c_driver, step):
+    run = subprocess.run([str(c_driver), str(REPO / "build/fmu/binaries/linux64/Glider.so"), "--stop-time", "3600",
+                          "--step", str(step), "--repeat", "1"], capture_output=True, text=True, check=True)
+    c = json.loads(run.stdout)
+    ours = fly(PaperSchedule(), 3600, step)
+    for name in ("x", "z", "theta", "speed", "integrator_steps", "rhs_evaluations", "stiff_steps"):
+        assert c[name] == ours[name][-1], name  # the same binary, the same calls: bit for bit
+    assert c["x"] > 1000 and c["rhs_evaluations"] > 0
+
+
+def test_scipy_baseline_is_the_same_model(fmu):
+    schedule = PaperSchedule()
+    ours = fly(schedule, 1200, 1.0, dict(tolerance=1e-11))
+    theirs = scipy_baseline.fly(schedule, 1200, method="DOP853", rtol=1e-11, atol=1e-11, output_step=1.0)
+    assert theirs.success
+    for i, name in enumerate(("x", "z", "theta")):
+        np.testing.assert_allclose(theirs.y[i], ours[name], rtol=0, atol=1e-7, err_msg=name)
+    np.testing.assert_allclose(theirs.y[6], ours["tank_mass"], rtol=0, atol=1e-9)
