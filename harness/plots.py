@@ -36,33 +36,23 @@ def make_plots(results, out_dir, label=""):
     ax.legend()
     paths.append(_save(fig, out / "fig2a_ballast_mass.png"))
 
-    fig, ax = _figure("Fig. 2b: saw-tooth trajectory of the CB" + suffix)
-    ax.plot(results["x"], results["z"])
-    ax.invert_yaxis()  # depth downwards
-    ax.set(xlabel="horizontal distance x [m]", ylabel="depth z [m]")
-    paths.append(_save(fig, out / "fig2b_sawtooth.png"))
-
-    fig, ax = _figure("Fig. 3a: horizontal distance" + suffix)
-    ax.plot(t, results["x"])
-    ax.set(xlabel="time t [s]", ylabel="x [m]")
-    paths.append(_save(fig, out / "fig3a_x.png"))
-
-    fig, ax = _figure("Fig. 3b: depth" + suffix)
-    ax.plot(t, results["z"])
-    ax.invert_yaxis()
-    ax.set(xlabel="time t [s]", ylabel="depth z [m]")
-    paths.append(_save(fig, out / "fig3b_z.png"))
-
-    fig, ax = _figure("Fig. 4: pitch angle" + suffix)
-    ax.plot(t, np.degrees(results["theta"]))
-    ax.axhline(0, color="k", lw=0.5)
-    ax.set(xlabel="time t [s]", ylabel="pitch θ [deg], nose up positive")
-    paths.append(_save(fig, out / "fig4_pitch.png"))
-
-    fig, ax = _figure("Speed through the water" + suffix)
-    ax.plot(t, results["speed"])
-    ax.set(xlabel="time t [s]", ylabel="speed V₀ [m/s]")
-    paths.append(_save(fig, out / "speed.png"))
+    # (file, title, x, y, x label, y label, depth downwards)
+    single_curves = [
+        ("fig2b_sawtooth.png", "Fig. 2b: saw-tooth trajectory of the CB", results["x"], results["z"],
+         "horizontal distance x [m]", "depth z [m]", True),
+        ("fig3a_x.png", "Fig. 3a: horizontal distance", t, results["x"], "time t [s]", "x [m]", False),
+        ("fig3b_z.png", "Fig. 3b: depth", t, results["z"], "time t [s]", "depth z [m]", True),
+        ("fig4_pitch.png", "Fig. 4: pitch angle", t, np.degrees(results["theta"]), "time t [s]",
+         "pitch θ [deg], nose up positive", False),
+        ("speed.png", "Speed through the water", t, results["speed"], "time t [s]", "speed V₀ [m/s]", False),
+    ]
+    for name, title, x, y, xlabel, ylabel, depth_down in single_curves:
+        fig, ax = _figure(title + suffix)
+        ax.plot(x, y)
+        if depth_down:
+            ax.invert_yaxis()
+        ax.set(xlabel=xlabel, ylabel=ylabel)
+        paths.append(_save(fig, out / name))
 
     fig, ax = _figure("Angle of attack and glide-path angle" + suffix)
     ax.plot(t, np.degrees(results["alpha"]), label="angle of attack α")
