@@ -246,6 +246,37 @@ def cmd_golden(args):
     return 0
 
 
+def cmd_sweep(args):
+    from . import sweep
+    try:
+        ranges = [sweep.parse_range(text) for text in args.vary]
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    if not ranges:
+        raise UsageError("sweep needs at least one --vary NAME=LOW:HIGH")
+    if len({r.name for r in ranges}) != len(ranges):
+        raise UsageError("each parameter may be varied once")
+    if args.grid is not None:
+        if args.grid < 1:
+            raise UsageError("--grid needs at least 1 point per parameter")
+        samples = sweep.grid_samples(ranges, args.grid)
+    else:
+        if args.samples < 1:
+            raise UsageError("--samples must be at least 1")
+        samples = sweep.random_samples(ranges, args.samples, args.seed)
+    if not Path(args.fmu).exists():
+        raise UsageError(f"{args.fmu} does not exist: run ./build.sh first")
+    out_dir = args.output_dir or REPO / "out" / "sweep"
+    rows = sweep.sweep_to_folder(out_dir, ranges, samples, scheduler=args.scheduler, workers=args.workers,
+                                 serial=args.serial, progress=not args.no_progress, cycles=args.cycles,
+                                 step=args.step, fmu=str(args.fmu))
+    failed = [r for r in rows if r["status"] != "ok"]
+    print(f"{len(rows)} missions, {len(failed)} failed; wrote {out_dir}/sweep.csv and trade_offs.png")
+    for r in failed:
+        print(f"  sample {r['sample']} failed: {r['error']}")
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="python -m harness", description=DESCRIPTION,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -267,6 +298,26 @@ def build_parser():
     p.add_argument("--ballast-mass", type=float, required=True, help="kg of water in the tank")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
     p.set_defaults(func=cmd_trim)
+    p = sub.add_parser("sweep", help="one depth mission per sample of parameters, on Dask; a table and trade-off plots",
+                       description="Sweep FMU parameters (and the mission's heavy, light, target_depth and "
+                                   "surface_depth) over closed-loop depth missions. Each row of sweep.csv holds a "
+                                   "sample and its mean horizontal speed (m/s), mean steady glide-path angle (rad), "
+                                   "distance per cycle (m) and pumped water per km (L/km); a failed mission is "
+                                   "recorded with its error. The same --seed gives the same table.")
+    p.add_argument("--vary", action="append", default=[], metavar="NAME=LOW:HIGH|NAME=+-P%",
+                   help="a parameter and its range, e.g. --vary heavy=1.8:2.4 --vary K_D=+-20%% (repeatable)")
+    p.add_argument("--samples", type=int, default=20, help="random samples, uniform in the ranges (default 20)")
+    p.add_argument("--grid", type=int, help="instead: this many points per parameter, every combination")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
+    p.add_argument("--cycles", type=int, default=2, help="dive-climb cycles per mission (default 2)")
+    p.add_argument("--step", type=float, default=1.0, help="communication step, s (default 1)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
+    p.add_argument("--serial", action="store_true", help="no Dask: fly the missions one after another here")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--output-dir", type=Path, help="where to write (default out/sweep/)")
+    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
+    p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("golden", help="regenerate tests/data/golden_paper.csv from the current FMU, on purpose")
     p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
     p.set_defaults(func=cmd_golden)

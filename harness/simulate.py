@@ -11,15 +11,34 @@ import math
 import shutil
 from pathlib import Path
 
+from ctypes import byref
+
 import numpy as np
-from fmpy import extract
-from fmpy.fmi2 import FMU2Slave
+from fmpy import calloc, extract, free
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.logging import addLoggerProxy
 
 from .fmu import DEFAULT_FMU, model_description, require_fmu
 
 
 class FlightError(RuntimeError):
-    """The FMU refused a value or a step."""
+    """The FMU refused a value or a step; the message includes what the FMU logged."""
+
+
+STATUS_NAMES = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+
+def _callbacks(messages):
+    """FMI callbacks that keep the FMU's log messages (formatted by fmpy's native proxy)."""
+    def logger(component, instance_name, status, category, message):
+        messages.append(f"[{STATUS_NAMES[status] if 0 <= status < 6 else status}] {message.decode(errors='replace')}")
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    return callbacks
 
 
 @functools.lru_cache(maxsize=8)
@@ -68,8 +87,11 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
     rate = getattr(schedule, "rate", None)
     rows = np.zeros(n_steps + 1, dtype=[("time", float), ("ballast_mass", float)] + [(n, float) for n in outputs])
+    messages = []
+    callbacks = _callbacks(messages)
     try:
-        slave.instantiate(loggingOn=False)
+        slave.instantiate(loggingOn=False, callbacks=callbacks)
+        slave.setDebugLogging(True, ["logStatusWarning", "logStatusDiscard"])  # errors are always logged
         slave.setupExperiment(startTime=start_time, stopTime=stop_time)
         slave.enterInitializationMode()
         if params:
@@ -92,7 +114,8 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         slave.terminate()
     except Exception as error:  # fmpy raises plain Exceptions for fmi2Error
-        raise FlightError(f"the FMU stopped the flight: {error}") from error
+        said = "; ".join(messages[-3:])
+        raise FlightError(f"the FMU stopped the flight: {error}" + (f" {said}" if said else "")) from error
     finally:
         slave.freeInstance()
     return rows
