@@ -18,6 +18,7 @@
       <File name="glider_physics.c"/>
       <File name="ode.c"/>
       <File name="fmi2_glider.c"/>
+      <File name="fmi2_support.c"/>
     </SourceFiles>
   </ModelExchange>
 
@@ -33,6 +34,7 @@
       <File name="glider_physics.c"/>
       <File name="ode.c"/>
       <File name="fmi2_glider.c"/>
+      <File name="fmi2_support.c"/>
     </SourceFiles>
   </CoSimulation>
 

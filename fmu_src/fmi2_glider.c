@@ -5,13 +5,12 @@
  * the instance as it was, so a master may go on where the standard allows it.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "fmi2_support.h"
 #include "glider_physics.h"
 #include "ode.h"
 #include "variable_table.h"
@@ -19,24 +18,9 @@
 /* Compile-time check: modelDescription.xml and glider_physics.h agree on the continuous states. */
 typedef char model_description_has_the_physics_states[(N_MODEL_STATES == GLIDER_N_STATES) ? 1 : -1];
 
-/* Instance states as bits, so that each entry point names the states it accepts. */
-typedef enum {
-    MODE_INSTANTIATED = 1 << 0,
-    MODE_INITIALIZATION = 1 << 1,
-    MODE_STEP_COMPLETE = 1 << 2,   /* CS */
-    MODE_STEP_FAILED = 1 << 3,     /* CS: a doStep returned fmi2Discard */
-    MODE_EVENT = 1 << 4,           /* ME */
-    MODE_CONTINUOUS_TIME = 1 << 5, /* ME */
-    MODE_TERMINATED = 1 << 6
-} Mode;
-
-#define ANY_MODE 0x7F
 #define AFTER_INIT (MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
 #define SETTABLE (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_EVENT | MODE_CONTINUOUS_TIME)
 
-enum { LOG_WARNING = 1 << 0, LOG_DISCARD = 1 << 1, LOG_ERROR = 1 << 2, LOG_ALL = 1 << 3 };
-static const char *const LOG_CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};
-#define N_LOG_CATEGORIES 4
 
 static const fmi2ValueReference STATE_VRS[GLIDER_N_STATES] = MODEL_STATE_VRS;
 static const fmi2ValueReference DERIVATIVE_VRS[GLIDER_N_STATES] = MODEL_DERIVATIVE_VRS;
@@ -64,13 +48,9 @@ typedef struct SavedState {
 } SavedState;
 
 typedef struct {
+    FmuHost host;
     Core core;
     GliderParams params;             /* derived from core.values */
-    fmi2Type type;
-    unsigned log_mask;               /* which categories reach the logger */
-    char *instance_name;
-    fmi2CallbackLogger logger;
-    fmi2ComponentEnvironment environment;
     SavedState *saved;               /* states handed out by fmi2GetFMUstate */
 } Instance;
 
@@ -78,48 +58,9 @@ typedef struct {
 
 /* ------------------------------------------------------------------ logging */
 
-static void log_message(const Instance *inst, fmi2Status status, unsigned category, const char *fmt, ...) {
-    if (!inst || !inst->logger) return;
-    /* Errors always reach the host; everything else only when asked for. */
-    if (status != fmi2Error && status != fmi2Fatal && !(inst->log_mask & category)) return;
-    char text[512], escaped[1024];
-    va_list args;
-    va_start(args, fmt);
-    vsnprintf(text, sizeof text, fmt, args);
-    va_end(args);
-    /* The host may treat the message as a printf format: escape '%'. */
-    size_t j = 0;
-    for (size_t i = 0; text[i] && j + 2 < sizeof escaped; i++) {
-        if (text[i] == '%') escaped[j++] = '%';
-        escaped[j++] = text[i];
-    }
-    escaped[j] = '\0';
-    int index = category == LOG_WARNING ? 0 : category == LOG_DISCARD ? 1 : category == LOG_ERROR ? 2 : 3;
-    inst->logger(inst->environment, inst->instance_name, status, LOG_CATEGORIES[index], escaped);
-}
-
-#define LOG_ERROR_MSG(inst, ...) log_message(inst, fmi2Error, LOG_ERROR, __VA_ARGS__)
-
-static const char *mode_name(Mode mode) {
-    switch (mode) {
-        case MODE_INSTANTIATED: return "instantiated";
-        case MODE_INITIALIZATION: return "initialization mode";
-        case MODE_STEP_COMPLETE: return "step complete";
-        case MODE_STEP_FAILED: return "step failed";
-        case MODE_EVENT: return "event mode";
-        case MODE_CONTINUOUS_TIME: return "continuous-time mode";
-        case MODE_TERMINATED: return "terminated";
-    }
-    return "unknown";
-}
-
-/* Reject a call made in a state, or by an interface type, that does not allow it. */
-static int bad_call(Instance *inst, const char *function, unsigned allowed) {
-    if (inst->core.mode & allowed) return 0;
-    LOG_ERROR_MSG(inst, "%s: illegal call sequence: not allowed when the %s instance is in %s", function,
-                  inst->type == fmi2CoSimulation ? "co-simulation" : "model-exchange", mode_name(inst->core.mode));
-    return 1;
-}
+#define log_message(inst, ...) fmu_log(&(inst)->host, __VA_ARGS__)
+#define LOG_ERROR_MSG(inst, ...) fmu_log(&(inst)->host, fmi2Error, LOG_ERROR, __VA_ARGS__)
+#define bad_call(inst, function, allowed) fmu_bad_call(&(inst)->host, (inst)->core.mode, function, allowed)
 
 #define ENTER(function, allowed)                            \
     Instance *inst = (Instance *)c;                         \
@@ -127,13 +68,13 @@ static int bad_call(Instance *inst, const char *function, unsigned allowed) {
     if (bad_call(inst, function, allowed)) return fmi2Error;
 
 #define CS_ONLY(function)                                                                        \
-    if (inst->type != fmi2CoSimulation) {                                                        \
+    if (inst->host.type != fmi2CoSimulation) {                                                        \
         LOG_ERROR_MSG(inst, "%s: only for co-simulation instances", function);                  \
         return fmi2Error;                                                                        \
     }
 
 #define ME_ONLY(function)                                                                        \
-    if (inst->type != fmi2ModelExchange) {                                                       \
+    if (inst->host.type != fmi2ModelExchange) {                                                       \
         LOG_ERROR_MSG(inst, "%s: only for model-exchange instances", function);                  \
         return fmi2Error;                                                                        \
     }
@@ -255,27 +196,7 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[]) {
     ENTER("fmi2SetDebugLogging", ANY_MODE)
-    NOT_NULL("fmi2SetDebugLogging", categories, nCategories)
-    unsigned mask = 0;
-    if (nCategories == 0) {
-        mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
-    } else {
-        mask = inst->log_mask;
-        for (size_t i = 0; i < nCategories; i++) {
-            int found = -1;
-            for (int k = 0; k < N_LOG_CATEGORIES; k++)
-                if (categories[i] && strcmp(categories[i], LOG_CATEGORIES[k]) == 0) found = k;
-            if (found < 0) {
-                LOG_ERROR_MSG(inst, "fmi2SetDebugLogging: unknown log category \"%.64s\"",
-                              categories[i] ? categories[i] : "(null)");
-                return fmi2Error;
-            }
-            if (loggingOn) mask |= 1u << found;
-            else mask &= ~(1u << found);
-        }
-    }
-    inst->log_mask = mask;
-    return fmi2OK;
+    return fmu_set_debug_logging(&inst->host, loggingOn, nCategories, categories);
 }
 
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
@@ -283,36 +204,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2Boolean visible, fmi2Boolean loggingOn) {
     (void)fmuResourceLocation;
     (void)visible;
-    fmi2CallbackLogger logger = functions ? functions->logger : NULL;
-    fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
-    const char *name = instanceName ? instanceName : "(null)";
-#define FAIL_INSTANTIATE(...)                                                     \
-    do {                                                                          \
-        if (logger) {                                                             \
-            char text_[256];                                                      \
-            snprintf(text_, sizeof text_, __VA_ARGS__);                           \
-            logger(env, name, fmi2Error, "logStatusError", text_);                \
-        }                                                                         \
-        return NULL;                                                              \
-    } while (0)
-    if (!instanceName || !instanceName[0]) FAIL_INSTANTIATE("fmi2Instantiate: instanceName must be a non-empty string");
-    if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange)
-        FAIL_INSTANTIATE("fmi2Instantiate: unknown fmuType %d", (int)fmuType);
-    if (!fmuGUID || strcmp(fmuGUID, MODEL_GUID) != 0)
-        FAIL_INSTANTIATE("fmi2Instantiate: the GUID does not match this FMU's modelDescription.xml (%s)", MODEL_GUID);
+    FmuHost host;
+    if (fmu_host_init(&host, instanceName, fmuType, fmuGUID, MODEL_GUID, 1, functions, loggingOn)) return NULL;
     Instance *inst = (Instance *)calloc(1, sizeof(Instance));
-    if (!inst) FAIL_INSTANTIATE("fmi2Instantiate: out of memory");
-    inst->instance_name = (char *)malloc(strlen(instanceName) + 1);
-    if (!inst->instance_name) {
-        free(inst);
-        FAIL_INSTANTIATE("fmi2Instantiate: out of memory");
+    if (!inst) {
+        fmu_log(&host, fmi2Error, LOG_ERROR, "fmi2Instantiate: out of memory");
+        fmu_host_free(&host);
+        return NULL;
     }
-#undef FAIL_INSTANTIATE
-    strcpy(inst->instance_name, instanceName);
-    inst->type = fmuType;
-    inst->logger = logger;
-    inst->environment = env;
-    inst->log_mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
+    inst->host = host;
     reset_instance(inst);
     return inst;
 }
@@ -325,7 +225,7 @@ void fmi2FreeInstance(fmi2Component c) {
         s->magic = 0;
         free(s);
     }
-    free(inst->instance_name);
+    fmu_host_free(&inst->host);
     free(inst);
 }
 
@@ -380,7 +280,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     double rtol = k->experiment_tolerance > 0.0 ? k->experiment_tolerance : k->values[VR_tolerance];
     ode_init(&k->solver, rtol, rtol);
     initial_state(inst);
-    k->mode = inst->type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
+    k->mode = inst->host.type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
     log_message(inst, fmi2OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
     return status;
 }
@@ -606,7 +506,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byt
 }
 
 static const char *invalid_core(const Instance *inst, const Core *k) {
-    const unsigned allowed_modes = inst->type == fmi2CoSimulation
+    const unsigned allowed_modes = inst->host.type == fmi2CoSimulation
         ? (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED)
         : (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED);
     unsigned mode = (unsigned)k->mode;

@@ -1,0 +1,119 @@
+#include "fmi2_support.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};
+#define N_CATEGORIES 4
+
+static void deliver(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, const char *name, fmi2Status status,
+                    unsigned category, const char *text) {
+    /* The host may treat the message as a printf format: escape '%'. */
+    char escaped[1024];
+    size_t j = 0;
+    for (size_t i = 0; text[i] && j + 2 < sizeof escaped; i++) {
+        if (text[i] == '%') escaped[j++] = '%';
+        escaped[j++] = text[i];
+    }
+    escaped[j] = '\0';
+    int index = category == LOG_WARNING ? 0 : category == LOG_DISCARD ? 1 : category == LOG_ERROR ? 2 : 3;
+    logger(env, name, status, CATEGORIES[index], escaped);
+}
+
+void fmu_log(const FmuHost *host, fmi2Status status, unsigned category, const char *fmt, ...) {
+    if (!host || !host->logger) return;
+    if (status != fmi2Error && status != fmi2Fatal && !(host->log_mask & category)) return;
+    char text[512];
+    va_list args;
+    va_start(args, fmt);
+    vsnprintf(text, sizeof text, fmt, args);
+    va_end(args);
+    deliver(host->logger, host->environment, host->instance_name, status, category, text);
+}
+
+int fmu_host_init(FmuHost *host, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                  const char *expected_guid, int model_exchange_too, const fmi2CallbackFunctions *functions,
+                  fmi2Boolean loggingOn) {
+    fmi2CallbackLogger logger = functions ? functions->logger : NULL;
+    fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
+    const char *problem = NULL;
+    char text[256];
+    if (!instanceName || !instanceName[0]) problem = "fmi2Instantiate: instanceName must be a non-empty string";
+    else if (fmuType != fmi2CoSimulation && !(model_exchange_too && fmuType == fmi2ModelExchange))
+        problem = model_exchange_too ? "fmi2Instantiate: unknown fmuType" : "fmi2Instantiate: this FMU implements co-simulation only";
+    else if (!fmuGUID || strcmp(fmuGUID, expected_guid) != 0) {
+        snprintf(text, sizeof text, "fmi2Instantiate: the GUID does not match this FMU's modelDescription.xml (%s)",
+                 expected_guid);
+        problem = text;
+    }
+    if (!problem) {
+        memset(host, 0, sizeof *host);
+        host->instance_name = (char *)malloc(strlen(instanceName) + 1);
+        if (!host->instance_name) problem = "fmi2Instantiate: out of memory";
+    }
+    if (problem) {
+        if (logger) deliver(logger, env, instanceName ? instanceName : "(null)", fmi2Error, LOG_ERROR, problem);
+        return -1;
+    }
+    strcpy(host->instance_name, instanceName);
+    host->type = fmuType;
+    host->logger = logger;
+    host->environment = env;
+    host->log_mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
+    return 0;
+}
+
+void fmu_host_free(FmuHost *host) {
+    free(host->instance_name);
+    host->instance_name = NULL;
+}
+
+static const char *mode_name(Mode mode) {
+    switch (mode) {
+        case MODE_INSTANTIATED: return "instantiated";
+        case MODE_INITIALIZATION: return "initialization mode";
+        case MODE_STEP_COMPLETE: return "step complete";
+        case MODE_STEP_FAILED: return "step failed";
+        case MODE_EVENT: return "event mode";
+        case MODE_CONTINUOUS_TIME: return "continuous-time mode";
+        case MODE_TERMINATED: return "terminated";
+    }
+    return "unknown";
+}
+
+int fmu_bad_call(const FmuHost *host, Mode mode, const char *function, unsigned allowed) {
+    if (mode & allowed) return 0;
+    fmu_log(host, fmi2Error, LOG_ERROR, "%s: illegal call sequence: not allowed when the %s instance is in %s", function,
+            host->type == fmi2CoSimulation ? "co-simulation" : "model-exchange", mode_name(mode));
+    return 1;
+}
+
+fmi2Status fmu_set_debug_logging(FmuHost *host, fmi2Boolean loggingOn, size_t nCategories,
+                                 const fmi2String categories[]) {
+    if (nCategories > 0 && !categories) {
+        fmu_log(host, fmi2Error, LOG_ERROR, "fmi2SetDebugLogging: categories is NULL");
+        return fmi2Error;
+    }
+    unsigned mask = 0;
+    if (nCategories == 0) {
+        mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
+    } else {
+        mask = host->log_mask;
+        for (size_t i = 0; i < nCategories; i++) {
+            int found = -1;
+            for (int k = 0; k < N_CATEGORIES; k++)
+                if (categories[i] && strcmp(categories[i], CATEGORIES[k]) == 0) found = k;
+            if (found < 0) {
+                fmu_log(host, fmi2Error, LOG_ERROR, "fmi2SetDebugLogging: unknown log category \"%.64s\"",
+                        categories[i] ? categories[i] : "(null)");
+                return fmi2Error;
+            }
+            if (loggingOn) mask |= 1u << found;
+            else mask &= ~(1u << found);
+        }
+    }
+    host->log_mask = mask;
+    return fmi2OK;
+}
