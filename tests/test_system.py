@@ -1,0 +1,101 @@
+"""The depth mission as a system of FMUs (systems/mission.ssp) under fmpy's SSP support and the
+Ecos engine, against the harness's closed loop; and the BallastController FMU on its own."""
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import REPO
+from harness import fly, system
+from harness.schedules import DepthSchedule
+
+CONTROLLER = REPO / "build" / "BallastController.fmu"
+MISSION = dict(target_depth=30.0, surface_depth=5.0, cycles=3)  # as in systems/SystemStructure.ssd
+DURATION = 2165.0  # s: the harness's 3-cycle mission at 1 s steps ends here
+
+
+class OneStepLate:
+    """The harness's depth logic as a co-simulation master couples two FMUs (Jacobi): the glider
+    flies each step on the command the controller computed from the depth one step earlier."""
+
+    def __init__(self, inner, first):
+        self.inner, self.pending = inner, first
+
+    def __call__(self, t, outputs):
+        command, self.pending = self.pending, self.inner(t, outputs)
+        return command
+
+
+@pytest.fixture(scope="module")
+def harness_flights(fmu):
+    depth = DepthSchedule(MISSION["target_depth"], MISSION["surface_depth"], MISSION["cycles"])
+    direct = fly(depth, 20000, 1.0, stop_when=depth.done, fmu=fmu)
+    assert direct["time"][-1] == DURATION
+    late = fly(OneStepLate(DepthSchedule(MISSION["target_depth"], MISSION["surface_depth"], MISSION["cycles"]), 2.2),
+               DURATION, 1.0, fmu=fmu)
+    return direct, late
+
+
+def test_controller_fmu_validates_and_inflects_at_its_depths(fmu):
+    assert validate_fmu(str(CONTROLLER)) == []
+    # a depth that sweeps 0 -> 40 -> 0 m twice: dive, climb, dive, climb, then light for good (2 cycles)
+    t = np.arange(0.0, 401.0)
+    depth = 40 * np.abs(np.sin(np.pi * t / 200))
+    signal = np.array(list(zip(t, depth)), dtype=[("time", float), ("depth", float)])
+    r = simulate_fmu(str(CONTROLLER), stop_time=400, output_interval=1, input=signal,
+                     start_values={"target_depth": 30, "surface_depth": 5, "cycles": 2},
+                     output=["ballast_command", "diving", "cycles_completed"])
+    changes = np.flatnonzero(np.diff(r["ballast_command"])) + 1
+    assert len(changes) == 3  # heavy -> light at 30 m, light -> heavy at 5 m, heavy -> light at 30 m
+    depth_at = np.interp(r["time"][changes] - 1, t, depth)  # the depth it read at the step before
+    assert depth_at[0] >= 30 and depth_at[1] <= 5 and depth_at[2] >= 30
+    assert r["cycles_completed"][-1] == 2 and r["ballast_command"][-1] == 0.56 and r["diving"][-1] == 0
+
+
+def test_controller_fmu_refuses_bad_values(fmu):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(str(CONTROLLER))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(CONTROLLER)), modelIdentifier="BallastController")
+    slave.instantiate()
+    slave.setupExperiment()
+    slave.enterInitializationMode()
+    with pytest.raises(Exception, match="status 3"):
+        slave.setReal([vr["depth"]], [float("nan")])
+    slave.setReal([vr["surface_depth"]], [40.0])  # shallower-than-target is checked at the end
+    with pytest.raises(Exception, match="status 3"):
+        slave.exitInitializationMode()
+    slave.setReal([vr["surface_depth"]], [5.0])
+    slave.exitInitializationMode()  # fixed, the instance goes on
+    with pytest.raises(Exception, match="status 3"):
+        slave.setReal([vr["target_depth"]], [10.0])  # fixed parameter after initialization
+    with pytest.raises(Exception, match="status 3"):
+        slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.0)
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0)
+    assert slave.getReal([vr["ballast_command"]]) == [2.2]
+    slave.terminate()
+    slave.freeInstance()
+
+
+def test_ecos_flies_the_ssp_system_as_the_harness_flies_the_coupled_loop(harness_flights):
+    direct, late = harness_flights
+    ecos = system.fly_ecos(DURATION)
+    for name in ("x", "z", "theta", "tank_mass"):
+        np.testing.assert_array_equal(ecos[name], late[name], err_msg=name)  # bit for bit
+    # and the harness's own (same-step) loop within the coupling's one-step delay
+    assert np.max(np.abs(ecos["x"] - direct["x"])) < 2.0
+    assert np.max(np.abs(ecos["z"] - direct["z"])) < 1.5
+
+
+def test_fmpy_flies_the_ssp_system_within_its_first_step(harness_flights):
+    """fmpy starts every connector at 0, so the glider's first second is flown with an empty-tank
+    command; from there on the coupling is the same as Ecos'."""
+    direct, late = harness_flights
+    flown = system.fly_fmpy(DURATION)
+    assert np.max(np.abs(flown["x"] - late["x"])) < 0.5
+    assert np.max(np.abs(flown["z"] - late["z"])) < 0.25
+    assert np.max(np.abs(flown["x"] - direct["x"])) < 2.0
+    assert np.max(np.abs(flown["z"] - direct["z"])) < 1.5
+    assert flown["tank_mass"][1] < 2.2  # that first second, pumping out
