@@ -11,13 +11,10 @@ import math
 import shutil
 from pathlib import Path
 
-from ctypes import byref
-
 import numpy as np
 from fmpy import calloc, extract, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-from fmpy.logging import addLoggerProxy
 
 from .fmu import DEFAULT_FMU, model_description, require_fmu
 
@@ -30,14 +27,16 @@ STATUS_NAMES = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 
 
 def _callbacks(messages):
-    """FMI callbacks that keep the FMU's log messages (formatted by fmpy's native proxy)."""
+    """FMI callbacks that keep the FMU's log messages. Our FMUs pass finished messages with '%'
+    escaped as '%%', so no printf formatting is needed (fmpy's native formatting proxy holds one
+    logger for the whole process, which a per-flight logger must not replace)."""
     def logger(component, instance_name, status, category, message):
-        messages.append(f"[{STATUS_NAMES[status] if 0 <= status < 6 else status}] {message.decode(errors='replace')}")
+        text = message.decode(errors="replace").replace("%%", "%")
+        messages.append(f"[{STATUS_NAMES[status] if 0 <= status < 6 else status}] {text}")
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = fmi2CallbackLoggerTYPE(logger)
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(callbacks))
     return callbacks
 
 
