@@ -56,3 +56,15 @@ def test_bad_sweeps_are_refused(fmu, tmp_path, args, message):
                          cwd=REPO, capture_output=True, text=True, timeout=60)
     assert run.returncode == 2 and message in run.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_a_sweep_runs_on_an_existing_dask_cluster_by_its_address(fmu):
+    import os
+    from dask.distributed import LocalCluster
+    os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")]))
+    samples = sweep.random_samples([sweep.parse_range("light=0.4:0.8")], 4, seed=3)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=40) as cluster:
+        rows = sweep.run_sweep(samples, scheduler=cluster.scheduler_address, progress=False)
+    assert rows == sweep.run_sweep(samples, serial=True, progress=False)
+    assert all(r["status"] == "ok" for r in rows)
