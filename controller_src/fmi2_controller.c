@@ -14,7 +14,7 @@
 #include "variable_table.h"
 
 typedef struct {
-    FmuHost host;
+    FmuHost host;  /* first: fmu_instantiate allocates the instance around it */
     Mode mode;
     double values[N_VARIABLES];
     double time;
@@ -86,15 +86,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2Boolean visible, fmi2Boolean loggingOn) {
     (void)fmuResourceLocation;
     (void)visible;
-    FmuHost host;
-    if (fmu_host_init(&host, instanceName, fmuType, fmuGUID, MODEL_GUID, 0, functions, loggingOn)) return NULL;
-    Instance *inst = (Instance *)calloc(1, sizeof(Instance));
-    if (!inst) {
-        fmu_log(&host, fmi2Error, LOG_ERROR, "fmi2Instantiate: out of memory");
-        fmu_host_free(&host);
-        return NULL;
-    }
-    inst->host = host;
+    Instance *inst = (Instance *)fmu_instantiate(sizeof(Instance), instanceName, fmuType, fmuGUID, MODEL_GUID, 0,
+                                                 functions, loggingOn);
+    if (!inst) return NULL;
     reset(inst);
     return inst;
 }
@@ -102,8 +96,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 void fmi2FreeInstance(fmi2Component c) {
     Instance *inst = (Instance *)c;
     if (!inst) return;
-    fmu_host_free(&inst->host);
-    free(inst);
+    fmu_free(inst);  /* the instance begins with its FmuHost */
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,

@@ -48,7 +48,7 @@ typedef struct SavedState {
 } SavedState;
 
 typedef struct {
-    FmuHost host;
+    FmuHost host;  /* first: fmu_instantiate allocates the instance around it */
     Core core;
     GliderParams params;             /* derived from core.values */
     SavedState *saved;               /* states handed out by fmi2GetFMUstate */
@@ -204,15 +204,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2Boolean visible, fmi2Boolean loggingOn) {
     (void)fmuResourceLocation;
     (void)visible;
-    FmuHost host;
-    if (fmu_host_init(&host, instanceName, fmuType, fmuGUID, MODEL_GUID, 1, functions, loggingOn)) return NULL;
-    Instance *inst = (Instance *)calloc(1, sizeof(Instance));
-    if (!inst) {
-        fmu_log(&host, fmi2Error, LOG_ERROR, "fmi2Instantiate: out of memory");
-        fmu_host_free(&host);
-        return NULL;
-    }
-    inst->host = host;
+    Instance *inst = (Instance *)fmu_instantiate(sizeof(Instance), instanceName, fmuType, fmuGUID, MODEL_GUID, 1,
+                                                 functions, loggingOn);
+    if (!inst) return NULL;
     reset_instance(inst);
     return inst;
 }
@@ -225,8 +219,7 @@ void fmi2FreeInstance(fmi2Component c) {
         s->magic = 0;
         free(s);
     }
-    fmu_host_free(&inst->host);
-    free(inst);
+    fmu_free(inst);  /* the instance begins with its FmuHost */
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,

@@ -33,13 +33,14 @@ void fmu_log(const FmuHost *host, fmi2Status status, unsigned category, const ch
     deliver(host->logger, host->environment, host->instance_name, status, category, text);
 }
 
-int fmu_host_init(FmuHost *host, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                  const char *expected_guid, int model_exchange_too, const fmi2CallbackFunctions *functions,
-                  fmi2Boolean loggingOn) {
+void *fmu_instantiate(size_t size, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                      const char *expected_guid, int model_exchange_too, const fmi2CallbackFunctions *functions,
+                      fmi2Boolean loggingOn) {
     fmi2CallbackLogger logger = functions ? functions->logger : NULL;
     fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
     const char *problem = NULL;
     char text[256];
+    FmuHost *host = NULL;
     if (!instanceName || !instanceName[0]) problem = "fmi2Instantiate: instanceName must be a non-empty string";
     else if (fmuType != fmi2CoSimulation && !(model_exchange_too && fmuType == fmi2ModelExchange))
         problem = model_exchange_too ? "fmi2Instantiate: unknown fmuType" : "fmi2Instantiate: this FMU implements co-simulation only";
@@ -49,25 +50,30 @@ int fmu_host_init(FmuHost *host, fmi2String instanceName, fmi2Type fmuType, fmi2
         problem = text;
     }
     if (!problem) {
-        memset(host, 0, sizeof *host);
-        host->instance_name = (char *)malloc(strlen(instanceName) + 1);
-        if (!host->instance_name) problem = "fmi2Instantiate: out of memory";
+        host = (FmuHost *)calloc(1, size);
+        if (host) host->instance_name = (char *)malloc(strlen(instanceName) + 1);
+        if (!host || !host->instance_name) {
+            free(host);
+            problem = "fmi2Instantiate: out of memory";
+        }
     }
     if (problem) {
         if (logger) deliver(logger, env, instanceName ? instanceName : "(null)", fmi2Error, LOG_ERROR, problem);
-        return -1;
+        return NULL;
     }
     strcpy(host->instance_name, instanceName);
     host->type = fmuType;
     host->logger = logger;
     host->environment = env;
     host->log_mask = loggingOn ? (LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_ALL) : 0;
-    return 0;
+    return host;
 }
 
-void fmu_host_free(FmuHost *host) {
+void fmu_free(void *instance) {
+    FmuHost *host = (FmuHost *)instance;
+    if (!host) return;
     free(host->instance_name);
-    host->instance_name = NULL;
+    free(host);
 }
 
 static const char *mode_name(Mode mode) {

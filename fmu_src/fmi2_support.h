@@ -33,11 +33,12 @@ typedef struct {
     unsigned log_mask;  /* which categories reach the logger; errors always do */
 } FmuHost;
 
-/* Check fmi2Instantiate's arguments and fill host; 0 on success, else -1 after logging why. */
-int fmu_host_init(FmuHost *host, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                  const char *expected_guid, int model_exchange_too, const fmi2CallbackFunctions *functions,
-                  fmi2Boolean loggingOn);
-void fmu_host_free(FmuHost *host);
+/* fmi2Instantiate's checks and allocation: a zeroed instance of `size` bytes whose first member
+ * is its FmuHost, or NULL after logging why. */
+void *fmu_instantiate(size_t size, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                      const char *expected_guid, int model_exchange_too, const fmi2CallbackFunctions *functions,
+                      fmi2Boolean loggingOn);
+void fmu_free(void *instance);
 
 void fmu_log(const FmuHost *host, fmi2Status status, unsigned category, const char *fmt, ...)
 #if defined(__GNUC__)
