@@ -99,3 +99,27 @@ def test_fmpy_flies_the_ssp_system_within_its_first_step(harness_flights):
     assert np.max(np.abs(flown["x"] - direct["x"])) < 2.0
     assert np.max(np.abs(flown["z"] - direct["z"])) < 1.5
     assert flown["tank_mass"][1] < 2.2  # that first second, pumping out
+
+
+@pytest.mark.parametrize("checker", ["plain", "sanitizers", "valgrind"])
+def test_controller_fmu_from_c_under_sanitizers_and_valgrind(fmu, tmp_path, checker):
+    import subprocess
+    from conftest import FMI_HEADERS
+    sources = REPO / "build" / "controller_fmu" / "sources"
+    library = REPO / "build" / "controller_fmu" / "binaries" / "linux64" / "BallastController.so"
+    flags = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g"] if checker == "sanitizers" else []
+    if checker == "sanitizers":
+        library = tmp_path / "BallastController.so"
+        subprocess.run(["cc", "-std=c99", *flags, "-fPIC", "-shared", "-I", FMI_HEADERS, "-I", str(sources),
+                        *map(str, sorted(sources.glob("*.c"))), "-o", str(library), "-lm"], check=True)
+    exe = tmp_path / "controller_check"
+    subprocess.run(["cc", "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror", *flags, "-I", FMI_HEADERS,
+                    "-I", str(sources), str(REPO / "tests/c/controller_check.c"), "-o", str(exe), "-ldl", "-lm"],
+                   check=True)
+    command = [str(exe), str(library)]
+    if checker == "valgrind":
+        command = ["valgrind", "--quiet", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect,possible",
+                   "--error-exitcode=99", *command]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "1 passed, 0 failed" in run.stdout

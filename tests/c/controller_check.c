@@ -1,0 +1,154 @@
+/*
+ * The BallastController FMU from C: its rules, then random calls with hostile values. Run by
+ * tests/test_system.py plainly, under AddressSanitizer + UBSan and under valgrind.
+ * usage: controller_check BallastController.so
+ */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "model_variables.h"
+
+static int failures, log_count;
+static fmi2Status last_status;
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                   fmi2String message, ...) {
+    (void)env, (void)name, (void)category, (void)message;
+    last_status = status;
+    log_count++;
+}
+
+#define EXPECT(cond, what)                                        \
+    do {                                                          \
+        if (!(cond)) {                                            \
+            printf("    line %d: %s\n", __LINE__, what);          \
+            failures++;                                           \
+        }                                                         \
+    } while (0)
+
+#define EXPECT_REJECTED(call)                                                       \
+    do {                                                                            \
+        int before_ = log_count;                                                    \
+        EXPECT((call) == fmi2Error, #call " was not rejected");                    \
+        EXPECT(log_count > before_ && last_status == fmi2Error, #call " logged no error"); \
+    } while (0)
+
+#define F(name) static name##TYPE *p_##name;
+F(fmi2Instantiate) F(fmi2FreeInstance) F(fmi2SetupExperiment) F(fmi2EnterInitializationMode)
+F(fmi2ExitInitializationMode) F(fmi2DoStep) F(fmi2GetReal) F(fmi2SetReal) F(fmi2Terminate) F(fmi2Reset)
+F(fmi2GetFMUstate) F(fmi2GetInteger) F(fmi2SetDebugLogging) F(fmi2GetStatus)
+#undef F
+
+static const fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
+
+static double get(fmi2Component c, fmi2ValueReference vr) {
+    double v = NAN;
+    p_fmi2GetReal(c, &vr, 1, &v);
+    return v;
+}
+
+static fmi2Status set(fmi2Component c, fmi2ValueReference vr, double v) { return p_fmi2SetReal(c, &vr, 1, &v); }
+
+static uint64_t rng = 88172645463325252ull;
+static uint64_t next_random(void) {
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return rng;
+}
+
+static double hostile(void) {
+    static const double values[] = {NAN, INFINITY, -INFINITY, 0.0, -1.0, 1e308, 5.0, 30.0, 2.2, -1e-300};
+    return values[next_random() % 10];
+}
+
+int main(int argc, char **argv) {
+    if (argc != 2) return 2;
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { printf("dlopen: %s\n", dlerror()); return 2; }
+#define L(name) p_##name = (name##TYPE *)dlsym(lib, #name); if (!p_##name) { printf("no %s\n", #name); return 2; }
+    L(fmi2Instantiate) L(fmi2FreeInstance) L(fmi2SetupExperiment) L(fmi2EnterInitializationMode)
+    L(fmi2ExitInitializationMode) L(fmi2DoStep) L(fmi2GetReal) L(fmi2SetReal) L(fmi2Terminate) L(fmi2Reset)
+    L(fmi2GetFMUstate) L(fmi2GetInteger) L(fmi2SetDebugLogging) L(fmi2GetStatus)
+
+    EXPECT(p_fmi2Instantiate("c", fmi2ModelExchange, MODEL_GUID, "", &callbacks, 0, 0) == NULL, "ME accepted");
+    EXPECT(p_fmi2Instantiate("c", fmi2CoSimulation, "{bad}", "", &callbacks, 0, 0) == NULL, "bad GUID accepted");
+    EXPECT(p_fmi2DoStep(NULL, 0, 1, fmi2True) == fmi2Error, "NULL instance");
+    p_fmi2FreeInstance(NULL);
+
+    fmi2Component c = p_fmi2Instantiate("c", fmi2CoSimulation, MODEL_GUID, "", &callbacks, 0, 0);
+    EXPECT(c != NULL, "instantiation failed");
+    EXPECT_REJECTED(p_fmi2DoStep(c, 0, 1, fmi2True));
+    EXPECT_REJECTED(p_fmi2GetReal(c, (fmi2ValueReference[]){VR_ballast_command}, 1, (fmi2Real[1]){0}));
+    p_fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+    p_fmi2EnterInitializationMode(c);
+    EXPECT_REJECTED(set(c, VR_depth, NAN));
+    EXPECT_REJECTED(set(c, VR_heavy_mass, -1.0));
+    EXPECT_REJECTED(set(c, VR_ballast_command, 1.0));
+    EXPECT_REJECTED(p_fmi2GetReal(c, (fmi2ValueReference[]){N_VARIABLES}, 1, (fmi2Real[1]){0}));
+    EXPECT_REJECTED(p_fmi2GetReal(c, NULL, 1, (fmi2Real[1]){0}));
+    EXPECT_REJECTED(p_fmi2GetInteger(c, (fmi2ValueReference[]){0}, 1, (fmi2Integer[1]){0}));
+    EXPECT_REJECTED(p_fmi2GetFMUstate(c, (fmi2FMUstate[1]){NULL}));
+    set(c, VR_cycles, 1.5);
+    EXPECT_REJECTED(p_fmi2ExitInitializationMode(c));
+    set(c, VR_cycles, 1.0);
+    set(c, VR_surface_depth, 31.0);
+    EXPECT_REJECTED(p_fmi2ExitInitializationMode(c));
+    set(c, VR_surface_depth, 5.0);
+    EXPECT(p_fmi2ExitInitializationMode(c) == fmi2OK, "repaired initialization failed");
+    EXPECT(get(c, VR_ballast_command) == 2.2, "does not start heavy");
+    EXPECT_REJECTED(set(c, VR_target_depth, 20.0));
+    EXPECT_REJECTED(p_fmi2DoStep(c, 0, 0.0, fmi2True));
+    EXPECT_REJECTED(p_fmi2DoStep(c, 3, 1.0, fmi2True));
+    /* one cycle: dive to 30 m, climb to 5 m, then light for good */
+    const double depths[] = {10, 29.9, 30.0, 20, 5.1, 5.0, 20, 40, 2};
+    const double expect[] = {2.2, 2.2, 0.56, 0.56, 0.56, 0.56, 0.56, 0.56, 0.56};
+    for (int i = 0; i < 9; i++) {
+        set(c, VR_depth, depths[i]);
+        EXPECT(p_fmi2DoStep(c, i, 1.0, fmi2True) == fmi2OK, "step failed");
+        if (get(c, VR_ballast_command) != expect[i]) {
+            printf("    step %d: command %g, expected %g\n", i, get(c, VR_ballast_command), expect[i]);
+            failures++;
+        }
+    }
+    EXPECT(get(c, VR_cycles_completed) == 1.0, "the cycle was not counted");
+    EXPECT(p_fmi2Terminate(c) == fmi2OK, "terminate failed");
+    EXPECT_REJECTED(p_fmi2DoStep(c, 9, 1.0, fmi2True));
+    p_fmi2FreeInstance(c);
+
+    /* random calls with hostile values: only the standard's statuses, no crash, no leak */
+    int calls = 0;
+    for (int session = 0; session < 500; session++) {
+        c = p_fmi2Instantiate("r", fmi2CoSimulation, MODEL_GUID, "", &callbacks, 0, 0);
+        double t = 0;
+        for (int i = 0; i < 40; i++, calls++) {
+            fmi2ValueReference vr = (fmi2ValueReference)(next_random() % (N_VARIABLES + 3));
+            double v = hostile(), out = 0;
+            fmi2Status s = fmi2OK, st;
+            switch (next_random() % 9) {
+                case 0: s = p_fmi2SetupExperiment(c, 0, 0, hostile(), 0, 0); break;
+                case 1: s = p_fmi2EnterInitializationMode(c); break;
+                case 2: s = p_fmi2ExitInitializationMode(c); break;
+                case 3: s = p_fmi2SetReal(c, &vr, next_random() % 2, &v); break;
+                case 4: s = p_fmi2GetReal(c, &vr, next_random() % 2, &out); break;
+                case 5: s = p_fmi2DoStep(c, (next_random() % 3) ? t : hostile(), (next_random() % 3) ? 1.0 : hostile(), 1);
+                        if (s == fmi2OK) t += 1.0;
+                        break;
+                case 6: s = p_fmi2Terminate(c); break;
+                case 7: s = (next_random() % 4) ? p_fmi2GetStatus(c, (fmi2StatusKind)(next_random() % 5), &st) : p_fmi2Reset(c);
+                        break;
+                case 8: s = p_fmi2SetDebugLogging(c, 1, next_random() % 2, (fmi2String[]){"logAll"}); break;
+            }
+            EXPECT(s == fmi2OK || s == fmi2Warning || s == fmi2Discard || s == fmi2Error, "status out of the standard's set");
+        }
+        p_fmi2FreeInstance(c);
+    }
+    printf("%d random calls\n", calls);
+    dlclose(lib);
+    printf("%d passed, %d failed\n", failures ? 0 : 1, failures ? 1 : 0);
+    return failures ? 1 : 0;
+}
