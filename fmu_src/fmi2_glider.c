@@ -512,6 +512,14 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
     for (int i = 0; i < GLIDER_N_STATES; i++)
         if (!isfinite(k->state[i])) return "it holds a non-finite state";
     if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate)) return "it holds a non-finite time";
+    const OdeSolver *s = &k->solver;
+    if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
+        return "its integrator memory is not finite";
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        if (!isfinite(s->fsal[i])) return "its integrator memory is not finite";
+        for (int j = 0; j < GLIDER_N_STATES; j++)
+            if (!isfinite(s->jacobian[i][j])) return "its integrator memory is not finite";
+    }
     return NULL;
 }
 
