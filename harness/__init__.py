@@ -1,7 +1,7 @@
 """fmpy harness for the glider FMU: fly ballast schedules, summarize, plot and check."""
 
-from .fmu import DEFAULT_FMU, model_description, parameter_defaults, output_names
+from .fmu import DEFAULT_FMU, model_description, parameter_defaults
 from .simulate import fly
 from .trim import steady_glide
 
-__all__ = ["DEFAULT_FMU", "model_description", "parameter_defaults", "output_names", "fly", "steady_glide"]
+__all__ = ["DEFAULT_FMU", "model_description", "parameter_defaults", "fly", "steady_glide"]

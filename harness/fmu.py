@@ -22,10 +22,6 @@ def parameter_defaults(path=MODEL_DESCRIPTION):
             if v.causality == "parameter"}
 
 
-def output_names(path=MODEL_DESCRIPTION):
-    return [v.name for v in model_description(path).modelVariables if v.causality == "output"]
-
-
 def require_fmu(fmu=DEFAULT_FMU):
     fmu = Path(fmu)
     if not fmu.exists():

@@ -3,8 +3,6 @@ BallastController, depth wired to the controller and its command to the glider's
 Two engines fly it: fmpy's SSP support and the Ecos engine (ecospy). Both return the same columns,
 sampled at the end of every communication step, with the start as the first row."""
 
-from pathlib import Path
-
 import numpy as np
 
 from .fmu import REPO
@@ -65,8 +63,3 @@ def _initial_state():
     p = parameter_defaults()
     return [p["x0"], p["z0"], p["theta0"], 2.2, 2.2]
 
-
-def require_ssp(ssp=MISSION_SSP):
-    if not Path(ssp).exists():
-        raise FileNotFoundError(f"{ssp} does not exist: run ./build.sh first")
-    return ssp
