@@ -23,6 +23,8 @@ build_fmu() {
     rm -rf "$stage"
     mkdir -p "$stage/binaries/linux64" "$stage/sources"
     cp "$description" "$stage/modelDescription.xml"
+    # The glider's documentation/index.html (FMI 2.0, section 2.1) is kept beside its sources.
+    if [ "$name" = "$MODEL" ]; then cp -r fmu_src/documentation "$stage/documentation"; fi
     # The C variable table is generated from modelDescription.xml, never written by hand.
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"

@@ -155,7 +155,7 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- 28 --> <ScalarVariable name="tolerance" valueReference="27" causality="parameter" variability="fixed" description="relative (and absolute, in SI units) error tolerance of the internal integrator (Dormand-Prince 5(4), switching to Rosenbrock-W ROS34PW2 where the flight is stiff); 1e-6 keeps the position within 1e-6 m over an hour">
-      <Real unit="1" min="0" max="0.1" start="1e-06"/>
+      <Real unit="1" min="1e-13" max="0.1" start="1e-06"/>
     </ScalarVariable>
     <!-- 29 --> <ScalarVariable name="ballast_mass" valueReference="28" causality="input" variability="continuous" description="commanded water mass in the tank; the tank follows it at the pump rate; values outside [0, tank_capacity] are clamped with a warning">
       <Real unit="kg" min="0" start="2.2"/>

@@ -26,7 +26,7 @@ typedef struct {
 
 #define ENTER(function, allowed)                                          \
     Instance *inst = (Instance *)c;                                       \
-    if (!inst) return fmi2Error;                                          \
+    if (!fmu_alive((const FmuHost *)c)) return fmi2Error;                 \
     if (fmu_bad_call(&inst->host, inst->mode, function, allowed)) return fmi2Error;
 
 #define NOT_NULL(function, pointer, count)                                \
@@ -94,9 +94,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 }
 
 void fmi2FreeInstance(fmi2Component c) {
-    Instance *inst = (Instance *)c;
-    if (!inst) return;
-    fmu_free(inst);  /* the instance begins with its FmuHost */
+    fmu_free(c);  /* ignores NULL and an instance freed already (see fmu_alive) */  /* the instance begins with its FmuHost */
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,

@@ -64,7 +64,7 @@ typedef struct {
 
 #define ENTER(function, allowed)                            \
     Instance *inst = (Instance *)c;                         \
-    if (!inst) return fmi2Error;                            \
+    if (!fmu_alive((const FmuHost *)c)) return fmi2Error;  \
     if (bad_call(inst, function, allowed)) return fmi2Error;
 
 #define CS_ONLY(function)                                                                        \
@@ -213,7 +213,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 
 void fmi2FreeInstance(fmi2Component c) {
     Instance *inst = (Instance *)c;
-    if (!inst) return;
+    if (!fmu_alive((const FmuHost *)c)) return;  /* NULL, or freed already (while its memory is not reused) */
     for (SavedState *s = inst->saved, *next; s; s = next) {
         next = s->next;
         s->magic = 0;
@@ -233,8 +233,10 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
         LOG_ERROR_MSG(inst, "fmi2SetupExperiment: stopTime must be finite and not before startTime (got %g)", stopTime);
         return fmi2Error;
     }
-    if (toleranceDefined && !(isfinite(tolerance) && tolerance > 0.0 && tolerance <= 0.1)) {
-        LOG_ERROR_MSG(inst, "fmi2SetupExperiment: tolerance must be in (0, 0.1] (got %g)", tolerance);
+    const VariableInfo *tol = &VARIABLES[VR_tolerance];  /* the same bounds as the parameter's */
+    if (toleranceDefined && !(isfinite(tolerance) && tolerance >= tol->min && tolerance <= tol->max)) {
+        LOG_ERROR_MSG(inst, "fmi2SetupExperiment: tolerance must be in [%g, %g] (got %g)", tol->min, tol->max,
+                      tolerance);
         return fmi2Error;
     }
     Core *k = &inst->core;
@@ -270,7 +272,19 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         k->values[VR_ballast_mass] = command;
         status = fmi2Warning;
     }
-    double rtol = k->experiment_tolerance > 0.0 ? k->experiment_tolerance : k->values[VR_tolerance];
+    /* A master's tolerance is taken only when it is tighter than the FMU's `tolerance` parameter:
+     * masters pass a tolerance whatever their user configured (0.1 and 1e-4 are common defaults),
+     * and a looser one would degrade the flight silently. A user who wants a looser tolerance sets
+     * the parameter. */
+    double rtol = k->values[VR_tolerance];
+    if (k->experiment_tolerance > 0.0 && k->experiment_tolerance < rtol) {
+        rtol = k->experiment_tolerance;
+    } else if (k->experiment_tolerance > rtol) {
+        log_message(inst, fmi2Warning, LOG_WARNING,
+                    "fmi2ExitInitializationMode: the master's tolerance %g is looser than the FMU's tolerance "
+                    "parameter %g; integrating at %g (set the parameter to loosen it)",
+                    k->experiment_tolerance, rtol, rtol);
+    }
     ode_init(&k->solver, rtol, rtol);
     initial_state(inst);
     k->mode = inst->host.type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
@@ -292,6 +306,16 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 /* ------------------------------------------------------------------ getters and setters */
 
+/* A value the model cannot give at these states (finite states far outside the model's range):
+ * fmi2Error in model exchange, fmi2Discard in co-simulation (the master may roll back). */
+static fmi2Status not_finite(Instance *inst, const char *function, const char *name, double value) {
+    fmi2Status status = inst->host.type == fmi2ModelExchange ? fmi2Error : fmi2Discard;
+    log_message(inst, status, status == fmi2Error ? LOG_ERROR : LOG_DISCARD,
+                "%s: %s is %g at t = %.17g s: the states are outside the range the model can evaluate", function,
+                name, value, inst->core.time);
+    return status;
+}
+
 static int check_vrs(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr) {
     for (size_t i = 0; i < nvr; i++) {
         if (vr[i] >= N_VARIABLES) {
@@ -310,6 +334,9 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);  /* follow the values set so far */
     if (inst->core.outputs_stale) compute_outputs(inst);
     for (size_t i = 0; i < nvr; i++) value[i] = inst->core.values[vr[i]];
+    for (size_t i = 0; i < nvr; i++) {
+        if (!isfinite(value[i])) return not_finite(inst, "fmi2GetReal", VARIABLES[vr[i]].name, value[i]);
+    }
     return fmi2OK;
 }
 
@@ -800,6 +827,10 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
     NOT_NULL("fmi2GetDerivatives", derivatives, nx)
     if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);
     rhs(inst, inst->core.time, inst->core.state, derivatives);
+    for (size_t i = 0; i < nx; i++) {
+        if (!isfinite(derivatives[i]))
+            return not_finite(inst, "fmi2GetDerivatives", VARIABLES[DERIVATIVE_VRS[i]].name, derivatives[i]);
+    }
     return fmi2OK;
 }
 

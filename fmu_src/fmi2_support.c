@@ -7,6 +7,7 @@
 
 static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};
 #define N_CATEGORIES 4
+#define FMU_HOST_MAGIC 0x464d55484f535431ull /* "FMUHOST1" */
 
 static void deliver(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, const char *name, fmi2Status status,
                     unsigned category, const char *text) {
@@ -24,7 +25,9 @@ static void deliver(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, con
 
 void fmu_log(const FmuHost *host, fmi2Status status, unsigned category, const char *fmt, ...) {
     if (!host || !host->logger) return;
-    if (status != fmi2Error && status != fmi2Fatal && !(host->log_mask & category)) return;
+    /* Every status but fmi2OK carries its reason to the user whatever the categories: a master that
+     * shows only the status ("step failed") must not hide why. The categories gate the OK chatter. */
+    if (status == fmi2OK && !(host->log_mask & category)) return;
     char text[512];
     va_list args;
     va_start(args, fmt);
@@ -62,6 +65,7 @@ void *fmu_instantiate(size_t size, fmi2String instanceName, fmi2Type fmuType, fm
         return NULL;
     }
     strcpy(host->instance_name, instanceName);
+    host->magic = FMU_HOST_MAGIC;
     host->type = fmuType;
     host->logger = logger;
     host->environment = env;
@@ -71,10 +75,13 @@ void *fmu_instantiate(size_t size, fmi2String instanceName, fmi2Type fmuType, fm
 
 void fmu_free(void *instance) {
     FmuHost *host = (FmuHost *)instance;
-    if (!host) return;
+    if (!fmu_alive(host)) return;  /* NULL, or freed already: a second free must not reach libc */
+    *(volatile unsigned long long *)&host->magic = 0;  /* volatile: a store before free() is otherwise dropped */
     free(host->instance_name);
     free(host);
 }
+
+int fmu_alive(const FmuHost *host) { return host && host->magic == FMU_HOST_MAGIC; }
 
 static const char *mode_name(Mode mode) {
     switch (mode) {

@@ -26,11 +26,12 @@ enum { LOG_WARNING = 1 << 0, LOG_DISCARD = 1 << 1, LOG_ERROR = 1 << 2, LOG_ALL =
 
 /* What an instance keeps of its host. */
 typedef struct {
+    unsigned long long magic;  /* FMU_HOST_MAGIC while the instance lives; cleared by fmu_free */
     char *instance_name;
     fmi2Type type;
     fmi2CallbackLogger logger;
     fmi2ComponentEnvironment environment;
-    unsigned log_mask;  /* which categories reach the logger; errors always do */
+    unsigned log_mask;  /* which categories of fmi2OK messages reach the logger; any other status always does */
 } FmuHost;
 
 /* fmi2Instantiate's checks and allocation: a zeroed instance of `size` bytes whose first member
@@ -39,6 +40,11 @@ void *fmu_instantiate(size_t size, fmi2String instanceName, fmi2Type fmuType, fm
                       const char *expected_guid, int model_exchange_too, const fmi2CallbackFunctions *functions,
                       fmi2Boolean loggingOn);
 void fmu_free(void *instance);
+
+/* 1 if host is a live instance: not NULL and its magic number not cleared by fmu_free. A cheap
+ * guard against a second fmi2FreeInstance or a call on a freed instance while its memory has not
+ * been reused; the standard leaves such calls undefined, so this is a best effort, not a promise. */
+int fmu_alive(const FmuHost *host);
 
 void fmu_log(const FmuHost *host, fmi2Status status, unsigned category, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -14,10 +14,15 @@ PACKAGED_SO = REPO / "build" / "fmu" / "binaries" / "linux64" / "Glider.so"
 CASES = [
     "null_instance", "instantiate_rejects_bad_arguments", "illegal_call_sequences", "value_references_and_arrays",
     "bad_values", "bad_communication_steps", "divergence_ends_with_discard", "logging_categories",
+    "discard_reason_is_logged_with_logging_off", "non_finite_values_are_refused", "tolerance_bounds",
+    "master_tolerance_never_loosens",
     "reset_returns_to_instantiated", "fmu_state_rollback_is_bit_exact", "rollback_after_discard",
     "input_derivatives", "instances_in_threads_agree", "thousand_instantiate_free_cycles", "model_exchange",
-    "random_call_sequences",
+    "random_call_sequences", "freed_instance_is_refused",
 ]
+# Calls on a freed instance read freed memory on purpose (the magic-number guard), which the
+# sanitizers and valgrind rightly report: those runs leave that case out.
+CHECKED_CASES = [case for case in CASES if case != "freed_instance_is_refused"]
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g", "-O1"]
 
 
@@ -54,16 +59,17 @@ def test_all_rules_under_address_and_undefined_behaviour_sanitizers(fmu, tmp_pat
     subprocess.run(["cc", "-std=c99", *SANITIZE, "-fPIC", "-shared", "-I", FMI_HEADERS, "-I", str(SOURCES),
                     *map(str, sorted(SOURCES.glob("*.c"))), "-o", str(library), "-lm"], check=True)
     driver = compile_driver(tmp_path / "fmi_conformance_asan", SANITIZE)
-    result = run([driver, library], env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
+    result = run([driver, library, *CHECKED_CASES], env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
                                          "UBSAN_OPTIONS": "print_stacktrace=1"})
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
-    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+    assert f"{len(CHECKED_CASES)} passed, 0 failed" in result.stdout
     assert "runtime error" not in result.stderr and "AddressSanitizer" not in result.stderr
 
 
 def test_all_rules_under_valgrind_memcheck_on_the_packaged_binary(driver):
     result = run(["valgrind", "--quiet", "--leak-check=full", "--show-leak-kinds=definite,indirect,possible",
-                  "--errors-for-leak-kinds=definite,indirect,possible", "--error-exitcode=99", driver, PACKAGED_SO],
+                  "--errors-for-leak-kinds=definite,indirect,possible", "--error-exitcode=99", driver, PACKAGED_SO,
+                  *CHECKED_CASES],
                  env={"RANDOM_CALLS": "20000"})
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
-    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+    assert f"{len(CHECKED_CASES)} passed, 0 failed" in result.stdout

@@ -286,8 +286,7 @@ static void case_bad_values(void) {
     EXPECT_REJECTED(set(c, VR_tolerance, 0.5));  /* above its max */
     EXPECT_REJECTED(set(c, VR_ballast_mass, NAN));
     EXPECT(get(c, VR_ballast_mass) == 2.2, "a rejected NaN changed the command");
-    /* out-of-range commands are clamped with a warning, even with logging off */
-    api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){"logStatusWarning"});
+    /* out-of-range commands are clamped with a warning, logged with logging off */
     int before = log_count;
     EXPECT_STATUS(set(c, VR_ballast_mass, -0.5), fmi2Warning);
     EXPECT(log_count > before && last_status == fmi2Warning, "no warning for a negative ballast");
@@ -390,20 +389,18 @@ static void case_divergence_ends_with_discard(void) {
 static void case_logging_categories(void) {
     fmi2Component c = initialized_cs("log");
     int before = log_count;
+    /* every status but OK reaches the logger whatever the categories: here with logging off */
     EXPECT_STATUS(set(c, VR_ballast_mass, 5.0), fmi2Warning);
-    EXPECT(log_count == before, "a warning was logged although logging is off");
-    EXPECT_STATUS(api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){"logStatusWarning"}), fmi2OK);
-    EXPECT_STATUS(set(c, VR_ballast_mass, 5.0), fmi2Warning);
-    EXPECT(log_count == before + 1 && strcmp(last_category, "logStatusWarning") == 0,
-           "the warning did not reach the logger in logStatusWarning (%s)", last_category);
+    EXPECT(log_count == before + 1 && last_status == fmi2Warning && strcmp(last_category, "logStatusWarning") == 0,
+           "a warning with logging off did not reach the logger in logStatusWarning (%s)", last_category);
     EXPECT_STATUS(api.fmi2DoStep(c, 0, 1, fmi2True), fmi2OK);
     EXPECT(log_count == before + 1, "logAll messages were logged without being asked for");
     EXPECT_STATUS(api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){"logAll"}), fmi2OK);
     EXPECT_STATUS(api.fmi2DoStep(c, 1, 1, fmi2True), fmi2OK);
     EXPECT(log_count == before + 2 && strcmp(last_category, "logAll") == 0, "logAll did not log the step");
     EXPECT_STATUS(api.fmi2SetDebugLogging(c, fmi2False, 0, NULL), fmi2OK);
-    EXPECT_STATUS(set(c, VR_ballast_mass, 5.0), fmi2Warning);
-    EXPECT(log_count == before + 2, "logging off still logged a warning");
+    EXPECT_STATUS(api.fmi2DoStep(c, 2, 1, fmi2True), fmi2OK);
+    EXPECT(log_count == before + 2, "logging off still logged an OK step");
     EXPECT_REJECTED(api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){"logNoSuchThing"}));
     EXPECT_REJECTED(api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){NULL}));
     EXPECT_REJECTED(api.fmi2SetDebugLogging(c, fmi2True, 2, NULL));
@@ -415,6 +412,113 @@ static void case_logging_categories(void) {
     EXPECT_REJECTED(api.fmi2SetDebugLogging(c, fmi2True, 1, &odd));
     EXPECT_MESSAGE_CONTAINS("%s%n%s");
     api.fmi2FreeInstance(c);
+}
+
+/* A discard says why with logging off: a step that cannot finish within max_integrator_steps. */
+static void case_discard_reason_is_logged_with_logging_off(void) {
+    fmi2Component c = new_instance("discard", fmi2CoSimulation, &callbacks);
+    api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+    api.fmi2EnterInitializationMode(c);
+    set(c, VR_max_integrator_steps, 3);
+    EXPECT_STATUS(api.fmi2ExitInitializationMode(c), fmi2OK);
+    int before = log_count;
+    EXPECT_STATUS(api.fmi2DoStep(c, 0, 10, fmi2True), fmi2Discard);
+    EXPECT(log_count == before + 1 && last_status == fmi2Discard && strcmp(last_category, "logStatusDiscard") == 0,
+           "the discard was not logged in logStatusDiscard with logging off (%s)", last_category);
+    EXPECT_MESSAGE_CONTAINS("more steps than allowed");
+    api.fmi2FreeInstance(c);
+}
+
+/* Finite but absurd states: the derivatives (ME, fmi2Error) or outputs (CS, fmi2Discard) that cannot
+ * be evaluated are refused with a message naming the variable, never handed out as NaN. */
+static void case_non_finite_values_are_refused(void) {
+    fmi2Component c = new_instance("absurd", fmi2ModelExchange, &callbacks);
+    api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+    api.fmi2EnterInitializationMode(c);
+    api.fmi2ExitInitializationMode(c);
+    api.fmi2EnterContinuousTimeMode(c);
+    fmi2Real x[N_MODEL_STATES], dx[N_MODEL_STATES];
+    for (int i = 0; i < N_MODEL_STATES; i++) x[i] = 1e300;
+    EXPECT_STATUS(api.fmi2SetContinuousStates(c, x, N_MODEL_STATES), fmi2OK);  /* finite: accepted */
+    EXPECT_REJECTED(api.fmi2GetDerivatives(c, dx, N_MODEL_STATES));
+    EXPECT_MESSAGE_CONTAINS("outside the range");
+    double v = 0;
+    fmi2ValueReference vr = VR_speed;
+    EXPECT_REJECTED(api.fmi2GetReal(c, &vr, 1, &v));
+    EXPECT_MESSAGE_CONTAINS("speed");
+    api.fmi2FreeInstance(c);
+    c = new_instance("absurd_cs", fmi2CoSimulation, &callbacks);
+    api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+    api.fmi2EnterInitializationMode(c);
+    set(c, VR_m_h, 1e300);
+    int before = log_count;
+    EXPECT_STATUS(api.fmi2GetReal(c, &vr, 1, &v), fmi2Discard);
+    EXPECT(log_count == before + 1 && last_status == fmi2Discard, "the discarded output was not logged");
+    EXPECT_MESSAGE_CONTAINS("speed");
+    api.fmi2FreeInstance(c);
+}
+
+/* tolerance has the bounds of fmi2SetupExperiment: [min, max] of modelDescription.xml. */
+static void case_tolerance_bounds(void) {
+    fmi2Component c = new_instance("tol", fmi2CoSimulation, &callbacks);
+    EXPECT_REJECTED(api.fmi2SetupExperiment(c, fmi2True, 0.0, 0, fmi2False, 0));
+    EXPECT_MESSAGE_CONTAINS("tolerance must be in");
+    EXPECT_REJECTED(api.fmi2SetupExperiment(c, fmi2True, 0.5, 0, fmi2False, 0));
+    EXPECT_REJECTED(api.fmi2SetupExperiment(c, fmi2True, 1e-14, 0, fmi2False, 0));
+    EXPECT_STATUS(api.fmi2SetupExperiment(c, fmi2True, 1e-13, 0, fmi2False, 0), fmi2OK);
+    api.fmi2EnterInitializationMode(c);
+    EXPECT_REJECTED(set(c, VR_tolerance, 0.0));
+    EXPECT_MESSAGE_CONTAINS("outside its range");
+    EXPECT_REJECTED(set(c, VR_tolerance, 1e-14));
+    EXPECT_STATUS(set(c, VR_tolerance, 1e-13), fmi2OK);
+    EXPECT_STATUS(set(c, VR_tolerance, 0.1), fmi2OK);
+    api.fmi2FreeInstance(c);
+}
+
+/* Evaluations of a 200 s flight with a master's tolerance (0: none) and the tolerance parameter. */
+static double evaluations_with(double master, double parameter, int *warnings) {
+    fmi2Component c = new_instance("policy", fmi2CoSimulation, &callbacks);
+    api.fmi2SetupExperiment(c, master > 0, master, 0, fmi2False, 0);
+    api.fmi2EnterInitializationMode(c);
+    set(c, VR_tolerance, parameter);
+    int before = log_count;
+    EXPECT(api.fmi2ExitInitializationMode(c) == fmi2OK, "initialization failed");
+    *warnings = log_count - before;
+    fly(c, 0, 200, 1.0);
+    double evaluations = get(c, VR_rhs_evaluations);
+    api.fmi2FreeInstance(c);
+    return evaluations;
+}
+
+/* A master's tolerance is taken only when tighter than the parameter; a looser one is ignored with
+ * one warning that names both values. */
+static void case_master_tolerance_never_loosens(void) {
+    int warnings;
+    double own = evaluations_with(0, 1e-6, &warnings);
+    EXPECT(warnings == 0, "a flight without a master's tolerance logged %d messages", warnings);
+    EXPECT(evaluations_with(0.1, 1e-6, &warnings) == own, "Maestro's 0.1 changed the flight");
+    EXPECT(warnings == 1 && last_status == fmi2Warning, "a looser master tolerance logged %d messages", warnings);
+    EXPECT_MESSAGE_CONTAINS("0.1");
+    EXPECT_MESSAGE_CONTAINS("1e-06");
+    EXPECT(evaluations_with(1e-4, 1e-6, &warnings) == own && warnings == 1, "OMSimulator's 1e-4 changed the flight");
+    double tight = evaluations_with(1e-9, 1e-6, &warnings);
+    EXPECT(warnings == 0, "a tighter master tolerance logged %d messages", warnings);
+    EXPECT(tight == evaluations_with(0, 1e-9, &warnings) && tight > 1.5 * own,
+           "a tighter master tolerance was not used (%g evaluations, %g at 1e-6)", tight, own);
+    EXPECT(evaluations_with(1e-6, 1e-6, &warnings) == own && warnings == 0, "an equal master tolerance changed things");
+}
+
+/* fmi2FreeInstance clears the instance's magic number: a second free, or a call on the freed
+ * instance, is refused instead of reaching libc (while the memory has not been reused). Reading
+ * freed memory is what this guards, so the sanitizer and valgrind runs leave this case out. */
+static void case_freed_instance_is_refused(void) {
+    fmi2Component c = initialized_cs("freed");
+    api.fmi2FreeInstance(c);
+    api.fmi2FreeInstance(c);  /* must not abort in libc */
+    EXPECT_STATUS(api.fmi2DoStep(c, 0, 1, fmi2True), fmi2Error);
+    double v;
+    fmi2ValueReference vr = VR_x;
+    EXPECT_STATUS(api.fmi2GetReal(c, &vr, 1, &v), fmi2Error);
 }
 
 static void case_reset_returns_to_instantiated(void) {
@@ -804,6 +908,10 @@ static const Case CASES[] = {
     {"bad_communication_steps", case_bad_communication_steps},
     {"divergence_ends_with_discard", case_divergence_ends_with_discard},
     {"logging_categories", case_logging_categories},
+    {"discard_reason_is_logged_with_logging_off", case_discard_reason_is_logged_with_logging_off},
+    {"non_finite_values_are_refused", case_non_finite_values_are_refused},
+    {"tolerance_bounds", case_tolerance_bounds},
+    {"master_tolerance_never_loosens", case_master_tolerance_never_loosens},
     {"reset_returns_to_instantiated", case_reset_returns_to_instantiated},
     {"fmu_state_rollback_is_bit_exact", case_fmu_state_rollback_is_bit_exact},
     {"rollback_after_discard", case_rollback_after_discard},
@@ -812,6 +920,7 @@ static const Case CASES[] = {
     {"thousand_instantiate_free_cycles", case_thousand_instantiate_free_cycles},
     {"model_exchange", case_model_exchange},
     {"random_call_sequences", case_random_call_sequences},
+    {"freed_instance_is_refused", case_freed_instance_is_refused},
 };
 #define N_CASES (sizeof CASES / sizeof CASES[0])
 
