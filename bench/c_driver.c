@@ -3,6 +3,7 @@
  * through the FMI 2.0 co-simulation API, as a C master would, with nothing else in the loop.
  *
  * usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N] [--trajectory FILE]
+ *                          [--schedule paper|trapezoid]
  * prints one JSON object: the best wall time of N flights, the integrator's counts, the final
  * state and the peak resident memory of the process; --trajectory writes t, x, z of the last
  * flight at every communication point (outside the timing).
@@ -17,9 +18,13 @@
 #include "fmi2Functions.h"
 #include "model_variables.h"
 
-/* The paper schedule of harness/schedules.py: hold 2.2 kg 140 s, ramp 50 s, hold 0.56 kg 260 s, ramp 50 s. */
-static void paper_schedule(double t, double *value, double *rate) {
-    const double heavy = 2.2, light = 0.56, dive = 140, ramp = 50, climb = 260, period = 500;
+/* The schedules of harness/schedules.py's PaperSchedule: the paper's (hold 2.2 kg 140 s, ramp 50 s,
+ * hold 0.56 kg 260 s, ramp 50 s) and the saturating trapezoid (150 s holds, 30 s ramps, which the
+ * 0.05 kg/s pump cannot follow). */
+static double dive = 140, ramp = 50, climb = 260;
+
+static void schedule(double t, double *value, double *rate) {
+    const double heavy = 2.2, light = 0.56, period = dive + climb + 2 * ramp;
     double phase = fmod(t, period);
     if (phase < dive) { *value = heavy; *rate = 0; return; }
     phase -= dive;
@@ -46,7 +51,7 @@ static double now(void) {
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N]\n");
+        fprintf(stderr, "usage: c_driver Glider.so [--stop-time S] [--step H] [--tolerance TOL] [--repeat N] [--schedule paper|trapezoid]\n");
         return 2;
     }
     double stop_time = 3600, step = 1.0, tolerance = 0;
@@ -58,6 +63,8 @@ int main(int argc, char **argv) {
         else if (!strcmp(argv[i], "--tolerance")) tolerance = atof(argv[i + 1]);
         else if (!strcmp(argv[i], "--repeat")) repeat = atoi(argv[i + 1]);
         else if (!strcmp(argv[i], "--trajectory")) trajectory = argv[i + 1];
+        else if (!strcmp(argv[i], "--schedule") && !strcmp(argv[i + 1], "trapezoid")) dive = 150, ramp = 30, climb = 150;
+        else if (!strcmp(argv[i], "--schedule") && !strcmp(argv[i + 1], "paper")) dive = 140, ramp = 50, climb = 260;
         else { fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -83,12 +90,12 @@ int main(int argc, char **argv) {
         fmi2EnterInitializationMode(c);
         if (tolerance > 0) fmi2SetReal(c, &tol_vr, 1, &tolerance);
         double value, rate;
-        paper_schedule(0, &value, &rate);
+        schedule(0, &value, &rate);
         fmi2SetReal(c, &in, 1, &value);
         if (fmi2ExitInitializationMode(c) != fmi2OK) return 1;
         for (long i = 0; i < n; i++) {
             double t = i * step;
-            paper_schedule(t, &value, &rate);
+            schedule(t, &value, &rate);
             fmi2SetReal(c, &in, 1, &value);
             fmi2SetRealInputDerivatives(c, &in, 1, &order, &rate);
             if (fmi2DoStep(c, t, step, fmi2True) != fmi2OK) { fprintf(stderr, "doStep failed at %g\n", t); return 1; }

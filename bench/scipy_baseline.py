@@ -11,7 +11,9 @@ from scipy.integrate import solve_ivp
 from harness.fmu import parameter_defaults
 
 
-def make_rhs(schedule, params=None):
+def make_rhs(schedule, params=None, pump_regime=None):
+    """pump_regime None: the pump law with its clamp; -1, 0, +1: the one smooth branch of it
+    (saturated out, proportional, saturated in), for integrating piecewise between its kinks."""
     p = parameter_defaults()
     p.update(params or {})
     m_h, x_h, z_h, I_h = p["m_h"], p["x_CB_h"], p["z_CB_h"], p["I_CM_h"]
@@ -22,7 +24,8 @@ def make_rhs(schedule, params=None):
 
     def rhs(t, y):
         x, z, theta, pu, pw, hq, m = y
-        mdot = np.clip((schedule(t) - m) / tau, -rate, rate)
+        mdot = (np.clip((schedule(t) - m) / tau, -rate, rate) if pump_regime is None
+                else (schedule(t) - m) / tau if pump_regime == 0 else pump_regime * rate)
         x_t = x_e + (x_f - x_e) * m / cap
         xdot_t = (x_f - x_e) / cap * mdot
         M = m_h + m
@@ -64,3 +67,54 @@ def fly(schedule, stop_time, method="DOP853", rtol=1e-8, atol=1e-8, output_step=
     t_eval = np.arange(0.0, stop_time + output_step / 2, output_step)
     return solve_ivp(rhs, (0.0, stop_time), initial_state(p, schedule(0.0)), method=method, rtol=rtol, atol=atol,
                      t_eval=t_eval)
+
+
+def fly_kinks_located(schedule, stop_time, corners, rtol=1e-12, atol=1e-12, output_step=1.0, params=None):
+    """A reference that never steps across a kink: integrated piece by piece between the schedule's
+    corners (`corners`, the times where the command's slope jumps) and, inside each piece, up to
+    the pump's switching points, located as events of the switching functions
+    (command - m)/tau -+ pump_rate, each branch of the pump law integrated with its own smooth
+    right-hand side. Returns (t, y) at every output_step."""
+    p = parameter_defaults()
+    p.update(params or {})
+    tau, rate = p["pump_time_constant"], p["pump_rate"]
+    y = np.array(initial_state(p, schedule(0.0)), dtype=float)
+    t_out = np.arange(0.0, stop_time + output_step / 2, output_step)
+    out = np.empty((len(t_out), len(y)))
+    out[0] = y
+    bounds = sorted({0.0, stop_time, *[c for c in corners if 0.0 < c < stop_time]})
+
+    def flow(t, m):
+        return (schedule(t) - m) / tau
+
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        t = a
+        # the branch at the start of the piece: judged just after the corner, where the command's slope is new
+        probe = min(b, a + 1e-9)
+        raw = flow(probe, y[6] + (probe - a) * float(np.clip(flow(a, y[6]), -rate, rate)))
+        regime = 1 if raw > rate else -1 if raw < -rate else 0
+        while t < b:
+            if regime == 0:
+                up = lambda t_, y_: flow(t_, y_[6]) - rate  # noqa: E731
+                up.terminal, up.direction = True, 1
+                down = lambda t_, y_: flow(t_, y_[6]) + rate  # noqa: E731
+                down.terminal, down.direction = True, -1
+                events = [up, down]
+            else:
+                leave = lambda t_, y_, r=regime: flow(t_, y_[6]) - r * rate  # noqa: E731
+                leave.terminal, leave.direction = True, -regime
+                events = [leave]
+            rhs, _ = make_rhs(schedule, params, pump_regime=regime)
+            sol = solve_ivp(rhs, (t, b), y, method="DOP853", rtol=rtol, atol=atol, events=events, dense_output=True)
+            if not sol.success:
+                raise RuntimeError(sol.message)
+            t_end = sol.t[-1]
+            inside = (t_out > t) & (t_out <= t_end)
+            if inside.any():
+                out[inside] = sol.sol(t_out[inside]).T
+            y = sol.y[:, -1].copy()
+            if sol.status == 1:  # a switching point: the other branch from here
+                fired = next(i for i, e in enumerate(sol.t_events) if len(e))
+                regime = (1 if fired == 0 else -1) if regime == 0 else 0
+            t = t_end
+    return t_out, out

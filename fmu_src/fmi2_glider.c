@@ -173,9 +173,14 @@ static void initial_state(Instance *inst) {
     inst->core.outputs_stale = 1;
 }
 
-static void rhs(void *context, double t, const double *y, double *dydt) {
+static void rhs(void *context, const signed char *side, double t, const double *y, double *dydt) {
     const Instance *inst = (const Instance *)context;
-    glider_derivatives(&inst->params, y, command_at(inst, t), dydt);
+    glider_derivatives_on_branch(&inst->params, y, command_at(inst, t), side, dydt);
+}
+
+static void switching(void *context, double t, const double *y, double *g) {
+    const Instance *inst = (const Instance *)context;
+    glider_switching_functions(&inst->params, y, command_at(inst, t), g);
 }
 
 static void reset_instance(Instance *inst) {
@@ -542,6 +547,8 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
     const OdeSolver *s = &k->solver;
     if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
         return "its integrator memory is not finite";
+    for (int i = 0; i < ODE_N_SWITCHES; i++)
+        if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         if (!isfinite(s->fsal[i])) return "its integrator memory is not finite";
         for (int j = 0; j < GLIDER_N_STATES; j++)
@@ -673,7 +680,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
 #endif
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
-    OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps,
+    OdeStatus result = ode_integrate(&k->solver, rhs, switching, inst, &t_reached, k->state, t_end, max_steps,
                                      !k->input_changed, k->command_rate == 0.0);
     k->input_changed = 0;
     k->outputs_stale = 1;
@@ -826,7 +833,7 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
     if (bad_state_count(inst, "fmi2GetDerivatives", nx)) return fmi2Error;
     NOT_NULL("fmi2GetDerivatives", derivatives, nx)
     if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);
-    rhs(inst, inst->core.time, inst->core.state, derivatives);
+    glider_derivatives(&inst->params, inst->core.state, command_at(inst, inst->core.time), derivatives);
     for (size_t i = 0; i < nx; i++) {
         if (!isfinite(derivatives[i]))
             return not_finite(inst, "fmi2GetDerivatives", VARIABLES[DERIVATIVE_VRS[i]].name, derivatives[i]);

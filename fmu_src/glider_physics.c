@@ -4,6 +4,7 @@
 #include "glider_physics.h"
 
 #include <math.h>
+#include <stddef.h>
 
 static void sin_cos(double angle, double *s, double *c) {
 #ifdef _GNU_SOURCE
@@ -30,8 +31,24 @@ double glider_pump_flow(const GliderParams *p, double tank_mass, double command)
     return flow;
 }
 
+void glider_switching_functions(const GliderParams *p, const double *state, double command,
+                                double out[GLIDER_N_SWITCHES]) {
+    double flow = (command - state[STATE_TANK_MASS]) * p->inv_pump_time_constant;  /* as in glider_pump_flow */
+    out[0] = flow - p->pump_rate;
+    out[1] = flow + p->pump_rate;
+}
+
+/* The pump law on one branch of its clamp (see glider_derivatives_on_branch). */
+static double pump_flow_on_branch(const GliderParams *p, double tank_mass, double command, const signed char *side) {
+    if (!side || !side[0] || !side[1]) return glider_pump_flow(p, tank_mass, command);
+    if (side[0] > 0) return p->pump_rate;   /* (command - m)/tau above +pump_rate */
+    if (side[1] < 0) return -p->pump_rate;  /* below -pump_rate */
+    return (command - tank_mass) * p->inv_pump_time_constant;
+}
+
 /* Mass properties, eq. (3.1) and (3.3), and the tank's rates. */
-static void mass_properties(const GliderParams *p, double tank_mass, double command, GliderPoint *o) {
+static void mass_properties(const GliderParams *p, double tank_mass, double command, const signed char *side,
+                            GliderPoint *o) {
     double x_t = glider_tank_x(p, tank_mass);
     double z_t = p->z_CB_tank;
     o->M = p->m_h + tank_mass;
@@ -41,7 +58,7 @@ static void mass_properties(const GliderParams *p, double tank_mass, double comm
     o->z_CB_CM = (p->m_h * p->z_CB_h + tank_mass * z_t) * inv_M;
     o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t)
          + p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h);
-    o->tank_mass_rate = glider_pump_flow(p, tank_mass, command);
+    o->tank_mass_rate = pump_flow_on_branch(p, tank_mass, command, side);
     o->x_CB_tank_rate = p->tank_x_per_kg * o->tank_mass_rate;
 }
 
@@ -88,8 +105,8 @@ static void external_forces(const GliderParams *p, GliderPoint *o) {
     o->moment_Q = mq;
 }
 
-void glider_evaluate(const GliderParams *p, const double *s, double command, GliderPoint *o) {
-    mass_properties(p, s[STATE_TANK_MASS], command, o);
+static void evaluate(const GliderParams *p, const double *s, double command, const signed char *side, GliderPoint *o) {
+    mass_properties(p, s[STATE_TANK_MASS], command, side, o);
     velocities_from_momenta(p, s, o);
     o->speed = sqrt(o->U * o->U + o->W * o->W);
     o->alpha = (o->speed > 0.0) ? atan2(o->W, o->U) : 0.0;  /* at rest: no flow, no angle */
@@ -97,9 +114,14 @@ void glider_evaluate(const GliderParams *p, const double *s, double command, Gli
     external_forces(p, o);
 }
 
-void glider_derivatives(const GliderParams *p, const double *s, double command, double *ds) {
+void glider_evaluate(const GliderParams *p, const double *s, double command, GliderPoint *o) {
+    evaluate(p, s, command, NULL, o);
+}
+
+void glider_derivatives_on_branch(const GliderParams *p, const double *s, double command,
+                                  const signed char side[GLIDER_N_SWITCHES], double *ds) {
     GliderPoint o;
-    glider_evaluate(p, s, command, &o);
+    evaluate(p, s, command, side, &o);
     double pu = s[STATE_P_U], pw = s[STATE_P_W];
     /* Kinematics, inverse of eq. (3.2). */
     ds[STATE_X] = o.cos_theta * o.U + o.sin_theta * o.W;
@@ -112,11 +134,15 @@ void glider_derivatives(const GliderParams *p, const double *s, double command, 
     ds[STATE_TANK_MASS] = o.tank_mass_rate;
 }
 
+void glider_derivatives(const GliderParams *p, const double *s, double command, double *ds) {
+    glider_derivatives_on_branch(p, s, command, NULL, ds);
+}
+
 void glider_state_from_velocities(const GliderParams *p, double x, double z, double theta,
                                   double U, double W, double Q, double tank_mass, double command,
                                   double *s) {
     GliderPoint o;
-    mass_properties(p, tank_mass, command, &o);
+    mass_properties(p, tank_mass, command, NULL, &o);
     double xdot_t = o.x_CB_tank_rate;
     s[STATE_X] = x;
     s[STATE_Z] = z;

@@ -58,6 +58,21 @@ double glider_tank_x(const GliderParams *p, double tank_mass);
 /* Pump law: first-order approach to the command, limited to +-pump_rate. */
 double glider_pump_flow(const GliderParams *p, double tank_mass, double command);
 
+/* The right-hand side's kinks. Each rate limit of the form clamp(u, -limit, +limit) is smooth
+ * except where u crosses +-limit; its two switching functions u - limit and u + limit are smooth
+ * functions of the state and the command, and the integrator lands on their zeros instead of
+ * stepping across them. The pump gives the first two; another limited law appends its own two. */
+#define GLIDER_N_SWITCHES 2
+void glider_switching_functions(const GliderParams *p, const double *state, double command,
+                                double out[GLIDER_N_SWITCHES]);
+
+/* dstate/dt with every rate limit held on one branch between switching points: side[i] (+1 or -1)
+ * is the side of switching function i's zero to evaluate the law on, continued smoothly past the
+ * zero (a step never sees a kink; the integrator lands on the zero and changes side there).
+ * side[i] = 0: the plain law, as glider_derivatives. */
+void glider_derivatives_on_branch(const GliderParams *p, const double *state, double command,
+                                  const signed char side[GLIDER_N_SWITCHES], double *dstate);
+
 void glider_evaluate(const GliderParams *p, const double *state, double command, GliderPoint *out);
 
 /* dstate/dt; the signature fits the integrator's right-hand side. */

@@ -89,7 +89,7 @@ static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const do
     double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
     h0 = fmin(h0, span);  /* only for the trial evaluation below */
     for (int i = 0; i < ODE_DIM; i++) y1[i] = y[i] + h0 * f0[i];
-    f(ctx, t + h0, y1, f1);
+    f(ctx, s->side, t + h0, y1, f1);
     s->rhs_evals++;
     double d2 = 0;
     for (int i = 0; i < ODE_DIM; i++) {
@@ -109,19 +109,19 @@ static double dopri5_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double t_
                           const double *k1, double *ynew, double *k7, double *h_lambda) {
     double k2[ODE_DIM], k3[ODE_DIM], k4[ODE_DIM], k5[ODE_DIM], k6[ODE_DIM], yt[ODE_DIM];
     for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * A21 * k1[i];
-    f(ctx, t + C2 * h, yt, k2);
+    f(ctx, s->side, t + C2 * h, yt, k2);
     for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    f(ctx, t + C3 * h, yt, k3);
+    f(ctx, s->side, t + C3 * h, yt, k3);
     for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    f(ctx, t + C4 * h, yt, k4);
+    f(ctx, s->side, t + C4 * h, yt, k4);
     for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    f(ctx, t + C5 * h, yt, k5);
+    f(ctx, s->side, t + C5 * h, yt, k5);
     for (int i = 0; i < ODE_DIM; i++)
         yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    f(ctx, t_new, yt, k6);
+    f(ctx, s->side, t_new, yt, k6);
     for (int i = 0; i < ODE_DIM; i++)
         ynew[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-    f(ctx, t_new, ynew, k7);  /* first stage of the next step (FSAL) */
+    f(ctx, s->side, t_new, ynew, k7);  /* first stage of the next step (FSAL) */
     s->rhs_evals += 6;
     double err = 0.0, num = 0.0, den = 0.0;
     for (int i = 0; i < ODE_DIM; i++) {
@@ -141,7 +141,7 @@ static void forward_jacobian(OdeSolver *s, OdeRhs f, void *ctx, double t, const 
     for (int j = 0; j < ODE_DIM; j++) {
         double delta = sqrt(DBL_EPSILON) * fmax(fabs(y[j]), 1.0);
         yp[j] = y[j] + delta;
-        f(ctx, t, yp, fp);
+        f(ctx, s->side, t, yp, fp);
         yp[j] = y[j];
         for (int i = 0; i < ODE_DIM; i++) s->jacobian[i][j] = (fp[i] - f0[i]) / delta;
     }
@@ -207,7 +207,7 @@ static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double 
         if (st == 0) {
             memcpy(k[0], f0, sizeof k[0]);
         } else {
-            f(ctx, t + c * h, yt, k[st]);
+            f(ctx, s->side, t + c * h, yt, k[st]);
             s->rhs_evals++;
         }
         for (int i = 0; i < ODE_DIM; i++) {
@@ -231,27 +231,97 @@ static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double 
     return sqrt(err / ODE_DIM);
 }
 
+/* ------------------------------------------------------------------ switching points */
+
+/* Cubic Hermite interpolant on [t0, t0 + h] from y and f at both ends, at t0 + theta h. Third
+ * order, the order of the Rosenbrock method, and ample to place a kink: missing it by dt costs
+ * only a local error of order dt^2 times the jump in the second derivative. */
+static void hermite(double theta, double h, const double *y0, const double *f0, const double *y1,
+                    const double *f1, double *out) {
+    double t2 = theta * theta, t3 = t2 * theta;
+    double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+    for (int i = 0; i < ODE_DIM; i++) out[i] = h00 * y0[i] + h * h10 * f0[i] + h01 * y1[i] + h * h11 * f1[i];
+}
+
+/* The side of a switching function's zero that value is on. */
+static signed char side_of(double value) { return value < 0.0 ? -1 : 1; }
+
+/* The earliest zero of a switching function in (t0, t0 + h) on the step's interpolant, by the
+ * Illinois variant of regula falsi: returns the bracket's end on the side held in the step, and
+ * sets *which to the function; t0 + h and *which = -1 if none left its side. */
+static double locate_switch(const OdeSolver *s, OdeSwitching g, void *ctx, double t0, double h, const double *y0,
+                            const double *f0, const double *y1, const double *f1, const double *g0, const double *g1,
+                            int *which) {
+    double best = 1.0, yt[ODE_DIM], gt[ODE_N_SWITCHES];
+    *which = -1;
+    for (int i = 0; i < ODE_N_SWITCHES; i++) {
+        if (side_of(g1[i]) == s->side[i]) continue;
+        /* the start is on the held side, within round-off if the step starts on the zero */
+        double a = 0.0, b = 1.0, ga = side_of(g0[i]) == s->side[i] ? g0[i] : s->side[i] * DBL_MIN, gb = g1[i];
+        int side = 0;
+        for (int iter = 0; iter < 60 && (b - a) * h > 4 * DBL_EPSILON * fmax(fabs(t0), 1.0); iter++) {
+            double c = (a * gb - b * ga) / (gb - ga);
+            if (!(c > a && c < b)) c = 0.5 * (a + b);
+            hermite(c, h, y0, f0, y1, f1, yt);
+            g(ctx, t0 + c * h, yt, gt);
+            double gc = gt[i];
+            if (side_of(gc) != s->side[i]) {  /* the zero is in [a, c] */
+                b = c;
+                gb = gc;
+                if (side == -1) ga *= 0.5;
+                side = -1;
+            } else {
+                a = c;
+                ga = gc;
+                if (side == 1) gb *= 0.5;
+                side = 1;
+            }
+        }
+        if (a < best) {
+            best = a;
+            *which = i;
+        }
+    }
+    return t0 + best * h;
+}
+
 /* ------------------------------------------------------------------ the driver */
 
-OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double *y, double t_end,
+OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, double *t_io, double *y, double t_end,
                         long max_steps, int rhs_unchanged, int rhs_autonomous) {
     double f0[ODE_DIM], f_new[ODE_DIM], ynew[ODE_DIM], ft[ODE_DIM];
+    double g0[ODE_N_SWITCHES] = {0}, g1[ODE_N_SWITCHES] = {0};
     double t = *t_io;
 
-    /* The last evaluation of the previous call is this call's first (FSAL), unless the
-     * caller changed the right-hand side (an input) in between. */
-    if (rhs_unchanged && s->fsal_valid && s->fsal_t == t) {
+    /* Each switching function's side from its sign here. One that changed since the last call
+     * (an input jumped) puts f on another branch, and the Jacobian with it. */
+    int same_branch = 1;
+    if (g) {
+        g(ctx, t, y, g0);
+        for (int i = 0; i < ODE_N_SWITCHES; i++) {
+            if (s->side[i] != side_of(g0[i])) same_branch = 0;
+            s->side[i] = side_of(g0[i]);
+        }
+    } else {
+        memset(s->side, 0, sizeof s->side);
+    }
+    /* The last evaluation of the previous call is this call's first (FSAL), unless the caller
+     * changed the right-hand side (an input's value or slope: a corner) in between: a restart. */
+    if (rhs_unchanged && same_branch && s->fsal_valid && s->fsal_t == t) {
         memcpy(f0, s->fsal, sizeof f0);
     } else {
-        f(ctx, t, y, f0);
+        f(ctx, s->side, t, y, f0);
         s->rhs_evals++;
-        s->jacobian_age = -1;  /* linearize afresh */
     }
+    if (!same_branch || (!g && !rhs_unchanged)) s->jacobian_age = -1;
     if (!all_finite(f0)) return ODE_NOT_FINITE;
     if (s->h <= 0.0) s->h = initial_step(s, f, ctx, t, y, f0, t_end - t);
 
     int rejected_last = 0;
     int ft_valid = 0;  /* ft belongs to the current (t, y) */
+    double t_switch = INFINITY;  /* a located kink ahead, to land on */
+    int switch_which = -1;
+    double t_flipped = NAN;      /* where a side was last changed without a step (at most once per point) */
     for (long step = 0; t < t_end; step++) {
         if (step >= max_steps) {
             *t_io = t;
@@ -262,14 +332,15 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
             *t_io = t;
             return ODE_STEP_TOO_SMALL;
         }
-        /* Cut the step to land on t_end, but remember the step the controller wanted. */
+        /* Cut the step to land on t_end or on a kink, but remember the step the controller wanted. */
+        double target = t_switch < t_end ? t_switch : t_end;
         double h = s->h;
         int landing = 0;
-        if (t + 1.01 * h >= t_end) {
-            h = t_end - t;
+        if (t + 1.01 * h >= target) {
+            h = target - t;
             landing = 1;
         }
-        double t_new = landing ? t_end : t + h;
+        double t_new = landing ? target : t + h;
         double err, h_lambda = 0.0, fac;
         if (s->method == ODE_DOPRI5) {
             err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda);
@@ -285,7 +356,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
                     memset(ft, 0, sizeof ft);
                 } else {
                     double dt = sqrt(DBL_EPSILON) * fmax(fabs(t), 1.0), fp[ODE_DIM];
-                    f(ctx, t + dt, y, fp);
+                    f(ctx, s->side, t + dt, y, fp);
                     s->rhs_evals++;
                     for (int i = 0; i < ODE_DIM; i++) ft[i] = (fp[i] - f0[i]) / dt;
                 }
@@ -293,7 +364,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
             }
             err = ros34pw2_step(s, f, ctx, t, h, y, f0, ft, ynew);
             if (isfinite(err) && err <= 1.0) {
-                f(ctx, t_new, ynew, f_new);
+                f(ctx, s->side, t_new, ynew, f_new);
                 s->rhs_evals++;
                 if (!all_finite(f_new)) err = NAN;
             }
@@ -306,6 +377,29 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
             s->rejected++;
             rejected_last = 1;
             continue;
+        }
+        int on_switch = landing && t_new == t_switch;
+        if (g && !on_switch) {
+            g(ctx, t_new, ynew, g1);
+            int which;
+            double t_zero = locate_switch(s, g, ctx, t, h, y, f0, ynew, f_new, g0, g1, &which);
+            if (which >= 0 && t_zero - t > h_min) {
+                /* A kink inside the step: throw the step away and land on the kink. The step size the
+                 * controller wanted stays, as for a communication point. */
+                t_switch = t_zero;
+                switch_which = which;
+                continue;
+            }
+            if (which >= 0 && t_flipped != t) {
+                /* The kink is where the step starts (it began on the zero): change side, step again. */
+                s->side[which] = (signed char)-s->side[which];
+                f(ctx, s->side, t, y, f0);
+                s->rhs_evals++;
+                s->jacobian_age = -1;
+                ft_valid = 0;
+                t_flipped = t;
+                continue;
+            }
         }
         double h_new = h * (rejected_last ? fmin(fac, 1.0) : fac);
         if (s->method == ODE_DOPRI5 && !landing) {
@@ -321,6 +415,19 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *ctx, double *t_io, double 
         /* A step cut short to land says little about the next one: keep the wanted size. */
         s->h = landing ? fmax(h_new, s->h) : h_new;
         rejected_last = 0;
+        if (on_switch) {
+            /* On the kink (within round-off of it): f goes on the other branch from here, and the
+             * Rosenbrock method linearizes that branch afresh. */
+            g(ctx, t, y, g0);
+            s->side[switch_which] = (signed char)-s->side[switch_which];
+            f(ctx, s->side, t, y, f0);
+            s->rhs_evals++;
+            t_switch = INFINITY;
+            s->kinks++;
+            s->jacobian_age = -1;
+        } else if (g) {
+            memcpy(g0, g1, sizeof g0);
+        }
 
         if (s->method == ODE_DOPRI5) {
             s->stiff_votes = (!landing && h_lambda > STIFF_H_LAMBDA) ? s->stiff_votes + 1 : landing ? s->stiff_votes : 0;

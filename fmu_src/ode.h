@@ -23,8 +23,18 @@
 
 /* The dimension is fixed at compile time so that the stage loops unroll. */
 #define ODE_DIM GLIDER_N_STATES
+#define ODE_N_SWITCHES GLIDER_N_SWITCHES
 
-typedef void (*OdeRhs)(void *context, double t, const double *y, double *dydt);
+/* The right-hand side on one branch: side[i] (+1 or -1) says on which side of switching function
+ * i's zero to evaluate f, continued smoothly past the zero, so that f is smooth within a step. */
+typedef void (*OdeRhs)(void *context, const signed char *side, double t, const double *y, double *dydt);
+
+/* Switching functions: ODE_N_SWITCHES smooth functions of (t, y) whose zeros are the kinks of the
+ * right-hand side (where a clamp starts or stops limiting). Each step holds every function's side;
+ * when one changes sign within the step, the integrator finds the zero on the step's cubic Hermite
+ * interpolant, throws the step away, lands on the zero and changes that side there. No step
+ * straddles a kink, so the methods keep their order and their error estimates stay honest. */
+typedef void (*OdeSwitching)(void *context, double t, const double *y, double *g);
 
 typedef enum { ODE_DOPRI5 = 0, ODE_ROS34PW2 = 1 } OdeMethod;
 
@@ -39,6 +49,8 @@ typedef struct {
     double err_old;     /* previous accepted error norm, for the PI controller */
     double err_old_beta;/* err_old^beta, kept so that a step takes one pow() */
     long steps, rejected, rhs_evals, stiff_steps;
+    long kinks;         /* switching points located and landed on */
+    signed char side[ODE_N_SWITCHES];  /* the branch f is held on (0: no switching functions) */
     double fsal[ODE_DIM];  /* f(t_end, y) of the last call's last step */
     double fsal_t;
     int fsal_valid;
@@ -56,10 +68,13 @@ typedef enum {
 void ode_init(OdeSolver *s, double rtol, double atol);
 
 /* Advance y from *t to t_end (> *t). On failure *t and y hold the last accepted point.
- * rhs_unchanged: f is the function of the previous call (no input changed in between),
- * so the last evaluation of that call is this call's first and the Jacobian still holds.
+ * g: the switching functions of f (NULL: f is smooth).
+ * rhs_unchanged: f is the function of the previous call (no input changed in between), so the
+ * last evaluation of that call is this call's first. Otherwise the call is a restart: an input's
+ * value or slope jumped at *t (a corner), so f is evaluated afresh; the Jacobian is kept unless a
+ * switching function changed sign there (a W-method keeps its order with an old Jacobian).
  * rhs_autonomous: f does not depend on t (the Rosenbrock method then needs no df/dt). */
-OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, void *context, double *t, double *y,
+OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *context, double *t, double *y,
                         double t_end, long max_steps, int rhs_unchanged, int rhs_autonomous);
 
 const char *ode_status_message(OdeStatus status);
