@@ -1,5 +1,7 @@
 """The trajectory is the model's, not the integrator's or the master's."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -69,3 +71,34 @@ def test_ramps_passed_as_input_derivatives_make_the_paper_flight_independent_of_
     staircase = PaperSchedule()
     held = fly(lambda t, outputs: staircase(t), 2000, 10.0, dict(tolerance=tolerance), fmu)
     assert position_error(held, runs[10.0]) > 0.1
+
+
+def test_the_saturating_trapezoid_is_as_exact_as_the_tolerance(fmu):
+    """30 s ramps of 1.64 kg that the 0.05 kg/s pump cannot follow: the tank's flow has a kink where
+    it saturates and where it leaves saturation, and the ramp's corners are corners of the input.
+    With the kinks located the position error is proportional to the tolerance (it fell only like
+    tol^0.4 while steps straddled them), against a reference integrated piecewise between the kinks."""
+    import sys
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
+    import scipy_baseline
+    from harness.schedules import PaperSchedule
+
+    trapezoid = PaperSchedule(dive_hold=150, climb_hold=150, ramp=30)
+    _, reference = scipy_baseline.fly_kinks_located(trapezoid, 1000, trapezoid_corners(trapezoid, 1000))
+    tolerances = 10.0 ** -np.arange(5, 10)
+    errors = []
+    for tol in tolerances:
+        run = fly(trapezoid, 1000, 1.0, dict(tolerance=tol), fmu)
+        errors.append(max(np.max(np.abs(run["x"] - reference[:, 0])), np.max(np.abs(run["z"] - reference[:, 1]))))
+    errors = np.array(errors)
+    slope = np.polyfit(np.log(tolerances), np.log(errors), 1)[0]
+    ratios = errors / tolerances  # metres over 1000 s of flight, per unit of tolerance
+    assert 0.85 < slope < 1.3, (slope, errors)
+    assert np.all(ratios < 1) and ratios.max() / ratios.min() < 15, ratios
+    default = fly(trapezoid, 1000, 1.0, fmu=fmu)
+    assert max(np.max(np.abs(default["x"] - reference[:, 0])), np.max(np.abs(default["z"] - reference[:, 1]))) <= 1e-6
+
+
+def trapezoid_corners(schedule, stop_time):
+    """The times where the schedule's slope jumps."""
+    return [t for t, _ in schedule.corners(stop_time)]
