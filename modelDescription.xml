@@ -257,44 +257,44 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
+      <Unknown index="30" dependencies="30" dependenciesKind="constant"/>
+      <Unknown index="31" dependencies="31" dependenciesKind="constant"/>
+      <Unknown index="32" dependencies="32" dependenciesKind="constant"/>
+      <Unknown index="33" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="39" dependenciesKind="constant"/>
+      <Unknown index="40" dependencies="29 39" dependenciesKind="dependent dependent"/>
+      <Unknown index="41" dependencies="39" dependenciesKind="fixed"/>
+      <Unknown index="42" dependencies="39" dependenciesKind="dependent"/>
+      <Unknown index="43" dependencies="39" dependenciesKind="dependent"/>
+      <Unknown index="44" dependencies="39" dependenciesKind="fixed"/>
+      <Unknown index="45" dependencies="32 51 52" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="46" dependencies="32 51 52" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="47" dependencies="30 31 32 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent constant"/>
+      <Unknown index="48" dependencies="29 31 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies="" dependenciesKind=""/>
+      <Unknown index="59" dependencies="" dependenciesKind=""/>
+      <Unknown index="60" dependencies="" dependenciesKind=""/>
     </Outputs>
     <Derivatives>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="35"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="40"/>
+      <Unknown index="49" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="29 39" dependenciesKind="dependent dependent"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
+      <Unknown index="30" dependencies="22"/>
+      <Unknown index="31" dependencies="23"/>
+      <Unknown index="32" dependencies="24"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
       <Unknown index="35"/>
@@ -319,9 +319,9 @@
       <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 

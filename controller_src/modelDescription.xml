@@ -65,14 +65,14 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
+      <Unknown index="7" dependencies="" dependenciesKind=""/>
+      <Unknown index="8" dependencies="" dependenciesKind=""/>
+      <Unknown index="9" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
+      <Unknown index="7" dependencies="3 4 5"/>
+      <Unknown index="8" dependencies="5"/>
+      <Unknown index="9" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 

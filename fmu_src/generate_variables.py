@@ -7,8 +7,16 @@ one `VR_<name>` constant per variable, a table of name, causality,
 variability, start, min and max indexed by value reference, and the value
 references of the continuous states and their derivatives (Model Exchange).
 
+Its <ModelStructure> is generated too, from the variable list and the small rule set DEPENDENCIES
+below (which states and inputs each output and derivative is computed from), so that the declared
+dependencies cannot drift from the variables: a new output, derivative or input without a rule
+stops the generator, and tests/test_dependencies.py checks the file against it and the FMUs
+against the rules.
+
 Usage: generate_variables.py MODEL_DESCRIPTION OUTPUT_HEADER
        generate_variables.py --markdown MODEL_DESCRIPTION   (the README's variable table)
+       generate_variables.py --model-structure MODEL_DESCRIPTION   (print the generated <ModelStructure>)
+       generate_variables.py --write-model-structure MODEL_DESCRIPTION   (rewrite it in the file)
 """
 import math
 import sys
@@ -16,6 +24,141 @@ import xml.etree.ElementTree as ET
 
 CAUSALITIES = ("parameter", "calculatedParameter", "input", "output", "local", "independent")
 VARIABILITIES = ("constant", "fixed", "tunable", "discrete", "continuous")
+
+
+# ------------------------------------------------------------------ the dependency rules
+#
+# For every output and state derivative: the knowns it is computed from at a communication point
+# (continuous states and inputs; FMI 2.0 3.3.1), each with its dependenciesKind: "constant" (a
+# constant factor), "fixed" (a factor of fixed parameters), "dependent" (anything else). The
+# glider's velocities come from the momenta and the mass properties, and the tank's CM moves at
+# the pump flow, which is computed from the command within the step: so everything computed from
+# the velocities depends on the input; the positions, pitch, momenta and tank mass are states and
+# do not. "initial" lists the InitialUnknowns that depend on fewer knowns than all parameters and
+# inputs (the default when the list is absent), by name.
+
+_VELOCITIES = {"momentum_U": "dependent", "momentum_W": "dependent", "angular_momentum_CB": "dependent",
+               "tank_mass": "dependent", "ballast_mass": "dependent"}
+_FORCES = {"theta": "dependent", **_VELOCITIES}
+
+DEPENDENCIES = {
+    "Glider": dict(
+        states=["x", "z", "theta", "momentum_U", "momentum_W", "angular_momentum_CB", "tank_mass"],
+        inputs=["ballast_mass"],
+        unknowns={
+            "x": {"x": "constant"},
+            "z": {"z": "constant"},
+            "theta": {"theta": "constant"},
+            "tank_mass": {"tank_mass": "constant"},
+            "U": _VELOCITIES, "W": _VELOCITIES, "Q": _VELOCITIES,
+            "speed": _VELOCITIES, "alpha": _VELOCITIES,
+            "glide_path_angle": _FORCES,
+            "tank_mass_rate": {"tank_mass": "dependent", "ballast_mass": "dependent"},
+            "x_CB_tank": {"tank_mass": "fixed"},
+            "x_CB_CM": {"tank_mass": "dependent"},
+            "z_CB_CM": {"tank_mass": "dependent"},
+            "net_buoyancy": {"tank_mass": "fixed"},
+            "momentum_x": {"theta": "dependent", "momentum_U": "dependent", "momentum_W": "dependent"},
+            "momentum_z": {"theta": "dependent", "momentum_U": "dependent", "momentum_W": "dependent"},
+            "angular_momentum": {"x": "dependent", "z": "dependent", "theta": "dependent", "momentum_U": "dependent",
+                                 "momentum_W": "dependent", "angular_momentum_CB": "constant"},
+            "mechanical_energy": {"z": "dependent", **_FORCES},
+            "x_rate": _FORCES, "z_rate": _FORCES,
+            "der_momentum_U": _FORCES, "der_momentum_W": _FORCES, "der_angular_momentum_CB": _FORCES,
+            # the integrator's counters change only in fmi2DoStep
+            "integrator_steps": {}, "rhs_evaluations": {}, "stiff_steps": {},
+        },
+        initial={"x": ["x0"], "z": ["z0"], "theta": ["theta0"],
+                 "integrator_steps": [], "rhs_evaluations": [], "stiff_steps": []},
+    ),
+    "BallastController": dict(
+        states=[],
+        inputs=["depth"],
+        # The command is decided in fmi2DoStep from the depth at the step's start and held over the
+        # step: no output follows the input within a communication point (so no algebraic loop
+        # with the glider, whose z does not follow its input either).
+        unknowns={"ballast_command": {}, "diving": {}, "cycles_completed": {}},
+        initial={"ballast_command": ["heavy_mass", "light_mass", "cycles"], "diving": ["cycles"],
+                 "cycles_completed": []},
+    ),
+}
+
+
+def model_structure(model_description_path):
+    """The <ModelStructure> element, as text, from the variable list and DEPENDENCIES."""
+    root = ET.parse(model_description_path).getroot()
+    model = root.get("modelName")
+    if model not in DEPENDENCIES:
+        raise SystemExit(f"{model_description_path}: no dependency rules for model {model} in generate_variables.py")
+    rules = DEPENDENCIES[model]
+    variables = root.find("ModelVariables").findall("ScalarVariable")
+    index = {sv.get("name"): i + 1 for i, sv in enumerate(variables)}
+    by_name = {sv.get("name"): sv for sv in variables}
+    problems = []
+    inputs = [sv.get("name") for sv in variables if sv.get("causality") == "input"]
+    if sorted(inputs) != sorted(rules["inputs"]):
+        problems.append(f"inputs {inputs} are not the declared {rules['inputs']}: say which outputs each one feeds")
+    derivative_of = {}
+    for sv in variables:
+        real = sv.find("Real")
+        if real is not None and real.get("derivative") is not None:
+            derivative_of[variables[int(real.get("derivative")) - 1].get("name")] = sv.get("name")
+    if sorted(derivative_of) != sorted(rules["states"]):
+        problems.append(f"the continuous states {sorted(derivative_of)} are not the declared {rules['states']}")
+    derivatives = [derivative_of[state] for state in rules["states"] if state in derivative_of]
+    outputs = [sv.get("name") for sv in variables if sv.get("causality") == "output"]
+    knowns = set(rules["states"]) | set(rules["inputs"])
+    for name in outputs + derivatives:
+        if name not in rules["unknowns"]:
+            problems.append(f"{name} has no declared dependencies: add it to DEPENDENCIES['{model}']['unknowns']")
+    for name, deps in rules["unknowns"].items():
+        if name not in index:
+            problems.append(f"a rule names {name}, which is not a variable")
+        for known, kind in deps.items():
+            if known not in knowns:
+                problems.append(f"{name} depends on {known}, which is not a state or an input")
+            if kind not in ("dependent", "constant", "fixed", "tunable", "discrete"):
+                problems.append(f"{name}: unknown dependenciesKind {kind}")
+    initial_knowns = {sv.get("name") for sv in variables if sv.get("causality") in ("parameter", "input")
+                      and sv.get("variability") != "constant"}
+    for name, deps in rules.get("initial", {}).items():
+        for known in deps:
+            if known not in initial_knowns:
+                problems.append(f"initial {name} depends on {known}, which is not a parameter or an input")
+    if problems:
+        raise SystemExit(f"{model_description_path}: " + "; ".join(problems))
+
+    def unknown(name, initial=False):
+        if initial:
+            deps = rules.get("initial", {}).get(name)
+            if deps is None:
+                return f'      <Unknown index="{index[name]}"/>'
+            ordered = sorted(deps, key=index.get)
+            return f'      <Unknown index="{index[name]}" dependencies="{" ".join(str(index[k]) for k in ordered)}"/>'
+        deps = rules["unknowns"][name]
+        ordered = sorted(deps, key=index.get)
+        return (f'      <Unknown index="{index[name]}" dependencies="{" ".join(str(index[k]) for k in ordered)}" '
+                f'dependenciesKind="{" ".join(deps[k] for k in ordered)}"/>')
+
+    # InitialUnknowns (FMI 2.0 3.3.1): outputs, and states and derivatives, that are calculated at init.
+    initial = sorted({name for name in outputs + derivatives + rules["states"]
+                      if by_name[name].get("initial", "calculated" if by_name[name].get("causality") == "output"
+                                           else None) in ("calculated", "approx")}, key=index.get)
+    lines = ["  <ModelStructure>", "    <Outputs>"]
+    lines += [unknown(name) for name in outputs]
+    lines += ["    </Outputs>"]
+    if derivatives:
+        lines += ["    <Derivatives>"] + [unknown(name) for name in derivatives] + ["    </Derivatives>"]
+    lines += ["    <InitialUnknowns>"] + [unknown(name, initial=True) for name in initial] + ["    </InitialUnknowns>"]
+    lines += ["  </ModelStructure>"]
+    return "\n".join(lines) + "\n"
+
+
+def with_model_structure(model_description_path):
+    """The file's text with its <ModelStructure> block replaced by the generated one."""
+    text = open(model_description_path).read()
+    start, end = text.index("  <ModelStructure>"), text.index("</ModelStructure>") + len("</ModelStructure>\n")
+    return text[:start] + model_structure(model_description_path) + text[end:]
 
 
 def c_double(text, default):
@@ -109,6 +252,14 @@ def markdown(model_description_path):
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--markdown":
         sys.stdout.write(markdown(sys.argv[2]))
+        raise SystemExit(0)
+    if len(sys.argv) == 3 and sys.argv[1] == "--model-structure":
+        sys.stdout.write(model_structure(sys.argv[2]))
+        raise SystemExit(0)
+    if len(sys.argv) == 3 and sys.argv[1] == "--write-model-structure":
+        text = with_model_structure(sys.argv[2])
+        with open(sys.argv[2], "w") as f:
+            f.write(text)
         raise SystemExit(0)
     if len(sys.argv) != 3:
         raise SystemExit(__doc__)

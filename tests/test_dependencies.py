@@ -1,0 +1,213 @@
+"""<ModelStructure> declares the true dependencies, generated from the variable list and the rule set
+of fmu_src/generate_variables.py: each input and each state is perturbed at a communication point
+and exactly the declared outputs (and derivatives) move."""
+
+import shutil
+import subprocess
+import sys
+from ctypes import POINTER, c_double
+
+import numpy as np
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Model, FMU2Slave
+
+from conftest import REPO
+from harness.simulate import _callbacks
+
+sys.path.insert(0, str(REPO / "fmu_src"))
+import generate_variables  # noqa: E402
+
+GLIDER_MD = REPO / "modelDescription.xml"
+CONTROLLER_MD = REPO / "controller_src" / "modelDescription.xml"
+BUILD = REPO / "build"
+
+
+@pytest.mark.parametrize("path", [GLIDER_MD, CONTROLLER_MD], ids=["glider", "controller"])
+def test_model_structure_is_the_generated_one(path):
+    assert path.read_text() == generate_variables.with_model_structure(path), (
+        f"{path.name}'s <ModelStructure> is not the generated one: run "
+        f"python3 fmu_src/generate_variables.py --write-model-structure {path.relative_to(REPO)}")
+
+
+NEW_VARIABLE = ('    <ScalarVariable name="battery_position" valueReference="{vr}" causality="{causality}" '
+                'variability="continuous"{initial} description="a new variable"><Real unit="m"{start}/></ScalarVariable>\n')
+
+
+@pytest.mark.parametrize("causality", ["output", "input"])
+def test_a_new_variable_without_declared_dependencies_stops_the_generator(tmp_path, causality):
+    text = GLIDER_MD.read_text()
+    n = len(read_model_description(str(GLIDER_MD)).modelVariables)
+    extra = NEW_VARIABLE.format(vr=n, causality=causality,
+                                initial=' initial="calculated"' if causality == "output" else "",
+                                start="" if causality == "output" else ' start="0"')
+    path = tmp_path / "modelDescription.xml"
+    path.write_text(text.replace("  </ModelVariables>", extra + "  </ModelVariables>"))
+    with pytest.raises(SystemExit, match="battery_position"):
+        generate_variables.model_structure(path)
+
+
+def declared(path):
+    """{unknown name: set of known names} of Outputs and Derivatives, and of InitialUnknowns."""
+    md = read_model_description(str(path))
+    return ({u.variable.name: {d.name for d in u.dependencies} for u in md.outputs + md.derivatives},
+            {u.variable.name: ({d.name for d in u.dependencies} if u.dependencies is not None else None)
+             for u in md.initialUnknowns}, md)
+
+
+def moved(before, after, names):
+    return {n for n, a, b in zip(names, before, after) if a != b}
+
+
+def instance(md, fmu, kind, messages):
+    unzipped = extract(str(fmu))
+    cls = FMU2Slave if kind == "cs" else FMU2Model
+    inst = cls(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
+               instanceName="deps")
+    inst.instantiate(loggingOn=False, callbacks=_callbacks(messages))
+    inst.setupExperiment(startTime=0.0)
+    return inst, unzipped
+
+
+def test_glider_outputs_follow_the_input_exactly_as_declared(fmu):
+    deps, _, md = declared(GLIDER_MD)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    messages = []
+    slave, folder = instance(md, fmu, "cs", messages)
+    try:
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        for i in range(60):  # to a steady glide, the tank at rest near its command (the pump not saturated)
+            slave.doStep(currentCommunicationPoint=float(i), communicationStepSize=1.0)
+        before = slave.getReal([vr[n] for n in outputs])
+        slave.setReal([vr["ballast_mass"]], [2.21])
+        slave.setRealInputDerivatives([vr["ballast_mass"]], [1], [0.001])
+        after = slave.getReal([vr[n] for n in outputs])
+        expected = {n for n in outputs if "ballast_mass" in deps[n]}
+        assert moved(before, after, outputs) == expected
+        assert expected >= {"U", "W", "Q", "speed", "alpha", "tank_mass_rate"}
+        assert not expected & {"x", "z", "theta", "tank_mass"}
+        slave.terminate()
+    finally:
+        slave.freeInstance()
+        shutil.rmtree(folder, ignore_errors=True)
+    assert not messages
+
+
+def test_glider_outputs_and_derivatives_follow_each_state_and_the_input_exactly_as_declared(fmu):
+    deps, _, md = declared(GLIDER_MD)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    states = [u.variable.derivative.name for u in md.derivatives]
+    derivatives = [u.variable.name for u in md.derivatives]
+    messages = []
+    model, folder = instance(md, fmu, "me", messages)
+    try:
+        model.enterInitializationMode()
+        model.exitInitializationMode()
+        model.newDiscreteStates()
+        model.enterContinuousTimeMode()
+        n = len(md.derivatives)
+        x0 = np.zeros(n)
+        model.getContinuousStates(x0.ctypes.data_as(POINTER(c_double)), n)
+
+        def observe():
+            dx = np.zeros(n)
+            model.getDerivatives(dx.ctypes.data_as(POINTER(c_double)), n)
+            return list(model.getReal([vr[name] for name in outputs])) + list(dx)
+
+        def set_states(x):
+            x = np.ascontiguousarray(x, dtype=float)
+            model.setContinuousStates(x.ctypes.data_as(POINTER(c_double)), n)
+
+        # away from the origin and from Q = 0, where x, z and dT/dh_Q = Q multiply zero
+        x0[states.index("x")], x0[states.index("z")] = 120.0, 15.0
+        x0[states.index("angular_momentum_CB")] += 0.5
+        set_states(x0)
+        names = outputs + [f"d/dt {s}" for s in states]
+        unknown_of = dict(zip(names, outputs + derivatives))
+        base = observe()
+        for j, state in enumerate(states):
+            x = x0.copy()
+            x[j] += 1e-6 * max(1.0, abs(x[j]))
+            set_states(x)
+            expected = {n for n in names if state in deps[unknown_of[n]]}
+            assert moved(base, observe(), names) == expected, state
+        set_states(x0)
+        model.setReal([vr["ballast_mass"]], [2.21])
+        expected = {n for n in names if "ballast_mass" in deps[unknown_of[n]]}
+        assert moved(base, observe(), names) == expected
+        model.terminate()
+    finally:
+        model.freeInstance()
+        shutil.rmtree(folder, ignore_errors=True)
+    assert not messages
+
+
+@pytest.mark.parametrize("which", ["glider", "controller"])
+def test_initial_unknowns_move_only_with_their_declared_knowns(fmu, which):
+    path, fmu_path = (GLIDER_MD, fmu) if which == "glider" else (CONTROLLER_MD, BUILD / "BallastController.fmu")
+    _, initial, md = declared(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unknowns = list(initial)
+    knowns = [v for v in md.modelVariables if v.causality in ("parameter", "input") and v.variability != "constant"]
+    messages = []
+    slave, folder = instance(md, fmu_path, "cs", messages)
+    try:
+        slave.enterInitializationMode()
+        base = slave.getReal([vr[n] for n in unknowns])
+        for known in knowns:
+            start = float(known.start)
+            slave.setReal([known.valueReference], [start * 1.01 if start else 0.01])
+            changed = moved(base, slave.getReal([vr[n] for n in unknowns]), unknowns)
+            slave.setReal([known.valueReference], [start])
+            undeclared = {n for n in changed if initial[n] is not None and known.name not in initial[n]}
+            assert not undeclared, (known.name, undeclared)
+        slave.exitInitializationMode()
+        slave.terminate()
+    finally:
+        slave.freeInstance()
+        shutil.rmtree(folder, ignore_errors=True)
+    assert not messages
+
+
+def test_controller_outputs_do_not_follow_its_input_within_a_step():
+    deps, _, md = declared(CONTROLLER_MD)
+    assert all(d == set() for d in deps.values())
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    messages = []
+    slave, folder = instance(md, BUILD / "BallastController.fmu", "cs", messages)
+    try:
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        slave.setReal([vr["depth"]], [10.0])
+        slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0)
+        before = slave.getReal([vr[n] for n in outputs])
+        slave.setReal([vr["depth"]], [40.0])  # past the target depth: the next step inflects
+        assert moved(before, slave.getReal([vr[n] for n in outputs]), outputs) == set()
+        slave.doStep(currentCommunicationPoint=1.0, communicationStepSize=1.0)
+        assert moved(before, slave.getReal([vr[n] for n in outputs]), outputs) == {"ballast_command", "diving"}
+        slave.terminate()
+    finally:
+        slave.freeInstance()
+        shutil.rmtree(folder, ignore_errors=True)
+    assert not messages
+
+
+def test_the_glider_and_controller_system_has_no_declared_algebraic_loop():
+    """glider z -> controller depth -> ballast_command -> glider ballast_mass: neither link is direct."""
+    glider, _, _ = declared(GLIDER_MD)
+    controller, _, _ = declared(CONTROLLER_MD)
+    assert "ballast_mass" not in glider["z"]
+    assert "depth" not in controller["ballast_command"]
+
+
+def test_fmpy_validates_both_fmus_with_their_dependencies(fmu):
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(fmu)) == []
+    assert validate_fmu(str(BUILD / "BallastController.fmu")) == []
+    subprocess.run([sys.executable, str(REPO / "fmu_src/generate_variables.py"), "--model-structure", str(GLIDER_MD)],
+                   check=True, capture_output=True)
