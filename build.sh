@@ -29,7 +29,7 @@ build_fmu() {
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"
     # -Wl,--no-undefined: libm must be linked here, not borrowed from the host process.
-    "$CC" -std=c99 -O2 -fPIC -shared -fvisibility=hidden \
+    "$CC" -std=c99 -O3 -fPIC -shared -fvisibility=hidden \
         -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion \
         -I "$FMI_HEADERS" -I "$stage/sources" \
         "$stage"/sources/*.c -o "$stage/binaries/linux64/$name.so" -Wl,--no-undefined -lm

@@ -51,7 +51,7 @@ def build_null_fmu():
         shutil.rmtree(folder)
     shutil.copytree(REPO / "build/fmu", folder)
     sources = sorted(str(p) for p in (folder / "sources").glob("*.c"))
-    subprocess.run(["cc", "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", "-DGLIDER_BENCH_NULL_STEP",
+    subprocess.run(["cc", "-std=c99", "-O3", "-fPIC", "-shared", "-fvisibility=hidden", "-DGLIDER_BENCH_NULL_STEP",
                     "-I", fmi_headers(), "-I", str(folder / "sources"), *sources,
                     "-o", str(folder / "binaries/linux64/Glider.so"), "-lm"], check=True)
     return folder

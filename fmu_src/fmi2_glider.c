@@ -4,6 +4,7 @@
  * it touches anything; a rejected call logs why, returns fmi2Error and leaves
  * the instance as it was, so a master may go on where the standard allows it.
  */
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -38,6 +39,7 @@ typedef struct {
     int stop_time_defined;
     int outputs_stale;               /* values[] of outputs need recomputing */
     int input_changed;               /* the command function changed since the last doStep */
+    double integrated_value, integrated_rate, integrated_time;  /* the command function the last doStep flew */
     Mode mode;
 } Core;
 
@@ -543,12 +545,23 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
         if (!isfinite(k->values[i])) return "it holds a non-finite value";
     for (int i = 0; i < GLIDER_N_STATES; i++)
         if (!isfinite(k->state[i])) return "it holds a non-finite state";
-    if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate)) return "it holds a non-finite time";
+    if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate) || !isfinite(k->integrated_value) ||
+        !isfinite(k->integrated_rate) || !isfinite(k->integrated_time))
+        return "it holds a non-finite time";
     const OdeSolver *s = &k->solver;
     if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
         return "its integrator memory is not finite";
     for (int i = 0; i < ODE_N_SWITCHES; i++)
         if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
+    if (s->n_active < 0 || s->n_active > GLIDER_N_STATES || !isfinite(s->lu_h)) return "its integrator memory is not this model's";
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        int in_range = s->active[i] >= 0 && s->active[i] < GLIDER_N_STATES && s->passive[i] >= 0 &&
+                       s->passive[i] < GLIDER_N_STATES &&
+                       (i >= s->n_active || (s->pivot[i] >= i && s->pivot[i] < s->n_active));
+        if (!in_range || !isfinite(s->lu_inv_diag[i])) return "its integrator memory is not this model's";
+        for (int j = 0; j < GLIDER_N_STATES; j++)
+            if (!isfinite(s->lu[i][j])) return "its integrator memory is not finite";
+    }
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         if (!isfinite(s->fsal[i])) return "its integrator memory is not finite";
         for (int j = 0; j < GLIDER_N_STATES; j++)
@@ -678,6 +691,16 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     k->time = t_end;
     return fmi2OK;
 #endif
+    /* A master that sets the ramp's value and slope again at every point (the harness, the C bench)
+     * has not changed the command: keep the integrator's last evaluation then. */
+    if (k->input_changed && k->command_rate == k->integrated_rate) {
+        double now = k->values[VR_ballast_mass] + k->command_rate * (k->time - k->command_time);
+        double before = k->integrated_value + k->integrated_rate * (k->time - k->integrated_time);
+        if (fabs(now - before) <= 4 * DBL_EPSILON * fmax(1.0, fabs(before))) k->input_changed = 0;
+    }
+    k->integrated_value = k->values[VR_ballast_mass];
+    k->integrated_rate = k->command_rate;
+    k->integrated_time = k->command_time;
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
     OdeStatus result = ode_integrate(&k->solver, rhs, switching, inst, &t_reached, k->state, t_end, max_steps,

@@ -147,41 +147,71 @@ static void forward_jacobian(OdeSolver *s, OdeRhs f, void *ctx, double t, const 
     }
     s->rhs_evals += ODE_DIM;
     s->jacobian_age = 0;
+    s->n_active = 0;
+    int n_passive = 0;
+    for (int j = 0; j < ODE_DIM; j++) {
+        int zero = 1;
+        for (int i = 0; i < ODE_DIM; i++)
+            if (s->jacobian[i][j] != 0.0) zero = 0;
+        if (zero) s->passive[n_passive++] = j;
+        else s->active[s->n_active++] = j;
+    }
+    s->lu_h = 0.0;
 }
 
-/* LU with partial pivoting of W = I - h gamma J; 0 if W is singular. */
-static int factor(const OdeSolver *s, double h, double lu[ODE_DIM][ODE_DIM], int pivot[ODE_DIM]) {
-    for (int i = 0; i < ODE_DIM; i++)
-        for (int j = 0; j < ODE_DIM; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[i][j];
-    for (int k = 0; k < ODE_DIM; k++) {
+/* LU with partial pivoting of the active block of W = I - h gamma J (see OdeSolver), kept in s
+ * for the next steps with the same h and J; 0 if W is singular. */
+static int factor(OdeSolver *s, double h) {
+    const int n = s->n_active;
+    double (*lu)[ODE_DIM] = s->lu;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[s->active[i]][s->active[j]];
+    for (int k = 0; k < n; k++) {
         int p = k;
-        for (int i = k + 1; i < ODE_DIM; i++)
+        for (int i = k + 1; i < n; i++)
             if (fabs(lu[i][k]) > fabs(lu[p][k])) p = i;
-        pivot[k] = p;
-        if (!(fabs(lu[p][k]) > 0.0)) return 0;
-        for (int j = 0; j < ODE_DIM && p != k; j++) {
+        s->pivot[k] = p;
+        if (!(fabs(lu[p][k]) > 0.0)) {
+            s->lu_h = 0.0;
+            return 0;
+        }
+        for (int j = 0; j < n && p != k; j++) {
             double tmp = lu[k][j];
             lu[k][j] = lu[p][j];
             lu[p][j] = tmp;
         }
-        for (int i = k + 1; i < ODE_DIM; i++) {
-            double m = lu[i][k] /= lu[k][k];
-            for (int j = k + 1; j < ODE_DIM; j++) lu[i][j] -= m * lu[k][j];
+        s->lu_inv_diag[k] = 1.0 / lu[k][k];
+        for (int i = k + 1; i < n; i++) {
+            double m = lu[i][k] *= s->lu_inv_diag[k];
+            for (int j = k + 1; j < n; j++) lu[i][j] -= m * lu[k][j];
         }
     }
+    s->lu_h = h;
     return 1;
 }
 
-static void solve(double lu[ODE_DIM][ODE_DIM], const int pivot[ODE_DIM], double *b) {
-    for (int k = 0; k < ODE_DIM; k++) {
-        double tmp = b[pivot[k]];
-        b[pivot[k]] = b[k];
-        b[k] = tmp;
-        for (int i = k + 1; i < ODE_DIM; i++) b[i] -= lu[i][k] * b[k];
+/* b := W^-1 b: the active block by the LU, then the passive unknowns (whose columns of W are unit
+ * vectors) from their rows. */
+static void solve(const OdeSolver *s, double h, double *b) {
+    const int n = s->n_active;
+    double x[ODE_DIM];
+    for (int i = 0; i < n; i++) x[i] = b[s->active[i]];
+    for (int k = 0; k < n; k++) {
+        double tmp = x[s->pivot[k]];
+        x[s->pivot[k]] = x[k];
+        x[k] = tmp;
+        for (int i = k + 1; i < n; i++) x[i] -= s->lu[i][k] * x[k];
     }
-    for (int i = ODE_DIM - 1; i >= 0; i--) {
-        for (int j = i + 1; j < ODE_DIM; j++) b[i] -= lu[i][j] * b[j];
-        b[i] /= lu[i][i];
+    for (int i = n - 1; i >= 0; i--) {
+        for (int j = i + 1; j < n; j++) x[i] -= s->lu[i][j] * x[j];
+        x[i] *= s->lu_inv_diag[i];
+    }
+    for (int i = 0; i < n; i++) b[s->active[i]] = x[i];
+    for (int z = 0; z < ODE_DIM - n; z++) {
+        int row = s->passive[z];
+        double sum = 0.0;
+        for (int i = 0; i < n; i++) sum += s->jacobian[row][s->active[i]] * x[i];
+        b[row] += h * GAMMA * sum;
     }
 }
 
@@ -190,9 +220,8 @@ static void solve(double lu[ODE_DIM][ODE_DIM], const int pivot[ODE_DIM], double 
  * Returns the error norm, or NaN if W is singular. */
 static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double h, const double *y,
                             const double *f0, const double *ft, double *ynew) {
-    double k[STAGES][ODE_DIM], yt[ODE_DIM], lu[ODE_DIM][ODE_DIM];
-    int pivot[ODE_DIM];
-    if (!factor(s, h, lu, pivot)) return NAN;
+    double k[STAGES][ODE_DIM], yt[ODE_DIM];
+    if (s->lu_h != h && !factor(s, h)) return NAN;
     for (int st = 0; st < STAGES; st++) {
         double c = 0.0, g = GAMMA, jv_in[ODE_DIM] = {0};
         memcpy(yt, y, sizeof yt);
@@ -215,7 +244,7 @@ static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double 
             for (int j = 0; j < ODE_DIM && st > 0; j++) jv += s->jacobian[i][j] * jv_in[j];
             k[st][i] = h * (k[st][i] + jv) + h * h * g * ft[i];
         }
-        solve(lu, pivot, k[st]);
+        solve(s, h, k[st]);
     }
     double err = 0.0;
     for (int i = 0; i < ODE_DIM; i++) {
