@@ -553,15 +553,10 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
         return "its integrator memory is not finite";
     for (int i = 0; i < ODE_N_SWITCHES; i++)
         if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
-    if (s->n_active < 0 || s->n_active > GLIDER_N_STATES || !isfinite(s->lu_h)) return "its integrator memory is not this model's";
-    for (int i = 0; i < GLIDER_N_STATES; i++) {
-        int in_range = s->active[i] >= 0 && s->active[i] < GLIDER_N_STATES && s->passive[i] >= 0 &&
-                       s->passive[i] < GLIDER_N_STATES &&
-                       (i >= s->n_active || (s->pivot[i] >= i && s->pivot[i] < s->n_active));
-        if (!in_range || !isfinite(s->lu_inv_diag[i])) return "its integrator memory is not this model's";
+    if (!isfinite(s->w_h)) return "its integrator memory is not finite";
+    for (int i = 0; i < GLIDER_N_STATES; i++)
         for (int j = 0; j < GLIDER_N_STATES; j++)
-            if (!isfinite(s->lu[i][j])) return "its integrator memory is not finite";
-    }
+            if (!isfinite(s->w_inverse[i][j])) return "its integrator memory is not finite";
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         if (!isfinite(s->fsal[i])) return "its integrator memory is not finite";
         for (int j = 0; j < GLIDER_N_STATES; j++)

@@ -147,32 +147,31 @@ static void forward_jacobian(OdeSolver *s, OdeRhs f, void *ctx, double t, const 
     }
     s->rhs_evals += ODE_DIM;
     s->jacobian_age = 0;
-    s->n_active = 0;
-    int n_passive = 0;
+    s->w_h = 0.0;
+}
+
+/* W^-1 for W = I - h gamma J into s->w_inverse; 0 if W is singular. LU with partial pivoting of
+ * the block of the unknowns f depends on (the active columns of J); the other columns of W are
+ * unit vectors, so their unknowns follow from their rows. */
+static int invert_w(OdeSolver *s, double h) {
+    int active[ODE_DIM], passive[ODE_DIM], n = 0, n_passive = 0, pivot[ODE_DIM];
     for (int j = 0; j < ODE_DIM; j++) {
         int zero = 1;
         for (int i = 0; i < ODE_DIM; i++)
             if (s->jacobian[i][j] != 0.0) zero = 0;
-        if (zero) s->passive[n_passive++] = j;
-        else s->active[s->n_active++] = j;
+        if (zero) passive[n_passive++] = j;
+        else active[n++] = j;
     }
-    s->lu_h = 0.0;
-}
-
-/* LU with partial pivoting of the active block of W = I - h gamma J (see OdeSolver), kept in s
- * for the next steps with the same h and J; 0 if W is singular. */
-static int factor(OdeSolver *s, double h) {
-    const int n = s->n_active;
-    double (*lu)[ODE_DIM] = s->lu;
+    double lu[ODE_DIM][ODE_DIM], inv_diag[ODE_DIM];
     for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[s->active[i]][s->active[j]];
+        for (int j = 0; j < n; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[active[i]][active[j]];
     for (int k = 0; k < n; k++) {
         int p = k;
         for (int i = k + 1; i < n; i++)
             if (fabs(lu[i][k]) > fabs(lu[p][k])) p = i;
-        s->pivot[k] = p;
+        pivot[k] = p;
         if (!(fabs(lu[p][k]) > 0.0)) {
-            s->lu_h = 0.0;
+            s->w_h = 0.0;
             return 0;
         }
         for (int j = 0; j < n && p != k; j++) {
@@ -180,39 +179,47 @@ static int factor(OdeSolver *s, double h) {
             lu[k][j] = lu[p][j];
             lu[p][j] = tmp;
         }
-        s->lu_inv_diag[k] = 1.0 / lu[k][k];
+        inv_diag[k] = 1.0 / lu[k][k];
         for (int i = k + 1; i < n; i++) {
-            double m = lu[i][k] *= s->lu_inv_diag[k];
+            double m = lu[i][k] *= inv_diag[k];
             for (int j = k + 1; j < n; j++) lu[i][j] -= m * lu[k][j];
         }
     }
-    s->lu_h = h;
+    for (int col = 0; col < ODE_DIM; col++) {  /* W^-1 e_col */
+        double b[ODE_DIM] = {0}, x[ODE_DIM];
+        b[col] = 1.0;
+        for (int i = 0; i < n; i++) x[i] = b[active[i]];
+        for (int k = 0; k < n; k++) {
+            double tmp = x[pivot[k]];
+            x[pivot[k]] = x[k];
+            x[k] = tmp;
+            for (int i = k + 1; i < n; i++) x[i] -= lu[i][k] * x[k];
+        }
+        for (int i = n - 1; i >= 0; i--) {
+            for (int j = i + 1; j < n; j++) x[i] -= lu[i][j] * x[j];
+            x[i] *= inv_diag[i];
+        }
+        for (int i = 0; i < n; i++) b[active[i]] = x[i];
+        for (int z = 0; z < n_passive; z++) {
+            double sum = 0.0;
+            for (int i = 0; i < n; i++) sum += s->jacobian[passive[z]][active[i]] * x[i];
+            b[passive[z]] += h * GAMMA * sum;
+        }
+        for (int i = 0; i < ODE_DIM; i++) s->w_inverse[i][col] = b[i];
+    }
+    s->w_h = h;
     return 1;
 }
 
-/* b := W^-1 b: the active block by the LU, then the passive unknowns (whose columns of W are unit
- * vectors) from their rows. */
-static void solve(const OdeSolver *s, double h, double *b) {
-    const int n = s->n_active;
+/* b := W^-1 b */
+static void solve(const OdeSolver *s, double *b) {
     double x[ODE_DIM];
-    for (int i = 0; i < n; i++) x[i] = b[s->active[i]];
-    for (int k = 0; k < n; k++) {
-        double tmp = x[s->pivot[k]];
-        x[s->pivot[k]] = x[k];
-        x[k] = tmp;
-        for (int i = k + 1; i < n; i++) x[i] -= s->lu[i][k] * x[k];
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        for (int j = i + 1; j < n; j++) x[i] -= s->lu[i][j] * x[j];
-        x[i] *= s->lu_inv_diag[i];
-    }
-    for (int i = 0; i < n; i++) b[s->active[i]] = x[i];
-    for (int z = 0; z < ODE_DIM - n; z++) {
-        int row = s->passive[z];
+    for (int i = 0; i < ODE_DIM; i++) {
         double sum = 0.0;
-        for (int i = 0; i < n; i++) sum += s->jacobian[row][s->active[i]] * x[i];
-        b[row] += h * GAMMA * sum;
+        for (int j = 0; j < ODE_DIM; j++) sum += s->w_inverse[i][j] * b[j];
+        x[i] = sum;
     }
+    memcpy(b, x, sizeof x);
 }
 
 /* One ROS34PW2 step (Hairer and Wanner's form, Solving ODEs II, IV.7):
@@ -221,7 +228,7 @@ static void solve(const OdeSolver *s, double h, double *b) {
 static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double h, const double *y,
                             const double *f0, const double *ft, double *ynew) {
     double k[STAGES][ODE_DIM], yt[ODE_DIM];
-    if (s->lu_h != h && !factor(s, h)) return NAN;
+    if (s->w_h != h && !invert_w(s, h)) return NAN;
     for (int st = 0; st < STAGES; st++) {
         double c = 0.0, g = GAMMA, jv_in[ODE_DIM] = {0};
         memcpy(yt, y, sizeof yt);
@@ -244,7 +251,7 @@ static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double 
             for (int j = 0; j < ODE_DIM && st > 0; j++) jv += s->jacobian[i][j] * jv_in[j];
             k[st][i] = h * (k[st][i] + jv) + h * h * g * ft[i];
         }
-        solve(s, h, k[st]);
+        solve(s, k[st]);
     }
     double err = 0.0;
     for (int i = 0; i < ODE_DIM; i++) {

@@ -56,14 +56,12 @@ typedef struct {
     int fsal_valid;
     double jacobian[ODE_DIM][ODE_DIM];  /* for the Rosenbrock method, reused */
     int jacobian_age;                   /* steps it has served; < 0: none */
-    /* W = I - h gamma J, factored once per (J, h): on a steady glide every step is the same 1 s
-     * landing step. Columns of J that are zero (f does not depend on x or z) keep W's columns
-     * unit vectors, so only the block of the other ("active") unknowns is factored. */
-    int n_active, active[ODE_DIM], passive[ODE_DIM];
-    double lu[ODE_DIM][ODE_DIM];        /* LU of the active block, in active order */
-    double lu_inv_diag[ODE_DIM];
-    int pivot[ODE_DIM];
-    double lu_h;                        /* the h it was factored for; 0: none */
+    /* W^-1 for W = I - h gamma J, formed once per (J, h): on a steady glide every step is the same
+     * 1 s landing step, and a fixed-size product is cheaper than solving with the factors. Columns
+     * of J that are zero (f does not depend on x or z) keep W's columns unit vectors, so only the
+     * block of the other unknowns is factored. */
+    double w_inverse[ODE_DIM][ODE_DIM];
+    double w_h;                         /* the h of w_inverse; 0: none */
 } OdeSolver;
 
 typedef enum {
