@@ -1,36 +1,66 @@
 #!/usr/bin/env bash
-# Build the glider FMU: build/Glider.fmu with modelDescription.xml,
-# binaries/linux64/Glider.so and sources/ (so fmpy can rebuild it elsewhere).
+# Build the FMUs: build/Glider.fmu and build/BallastController.fmu, each with modelDescription.xml,
+# binaries/linux64/<id>.so, binaries/win64/<id>.dll (cross-compiled with mingw-w64) and sources/
+# (so fmpy can rebuild it elsewhere); then the SSP system of the two.
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PYTHON=${PYTHON:-python3}
 CC=${CC:-cc}
+WIN_CC=${WIN_CC:-x86_64-w64-mingw32-gcc}
 MODEL=Glider
 BUILD=build
 STAGE=$BUILD/fmu
+# The FMI 2.0 platforms: binaries/<folder>:<toolchain of compile_binary>. (FMI 3.0 names them
+# x86_64-linux and x86_64-windows, with the same toolchains.)
+FMI2_PLATFORMS="linux64:linux win64:windows"
 
 command -v "$PYTHON" >/dev/null || { echo "build.sh: $PYTHON not found (install Python 3)" >&2; exit 1; }
 command -v "$CC" >/dev/null || { echo "build.sh: C compiler '$CC' not found (install gcc, or set CC)" >&2; exit 1; }
+command -v "$WIN_CC" >/dev/null || {
+    echo "build.sh: the Windows cross compiler '$WIN_CC' is missing: run ./setup.sh (it installs gcc-mingw-w64-x86-64)" >&2; exit 1; }
 FMI_HEADERS=$("$PYTHON" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))' 2>/dev/null) || {
     echo "build.sh: fmpy is not installed for $PYTHON; run: $PYTHON -m pip install -r requirements.txt" >&2; exit 1; }
 [ -f "$FMI_HEADERS/fmi2Functions.h" ] || { echo "build.sh: no fmi2Functions.h in $FMI_HEADERS" >&2; exit 1; }
 
-# build_fmu NAME MODEL_DESCRIPTION STAGE SOURCE...: compile and package build/NAME.fmu
+WARNINGS=(-std=c99 -O2 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+
+# compile_binary TOOLCHAIN SOURCES_DIR OUTPUT: the FMU's shared library for one platform
+compile_binary() {
+    local toolchain=$1 sources=$2 output=$3
+    case $toolchain in
+    linux)
+        # -Wl,--no-undefined: libm must be linked here, not borrowed from the host process.
+        "$CC" "${WARNINGS[@]}" -fPIC -shared -fvisibility=hidden -I "$FMI_HEADERS" -I "$sources" \
+            "$sources"/*.c -o "$output" -Wl,--no-undefined -lm ;;
+    windows)
+        # Only the fmi2* functions are exported (FMI2_Export is dllexport); libgcc is linked in, so the
+        # DLL imports only KERNEL32 and msvcrt. mingw's type-generic isfinite() trips -Wfloat-conversion
+        # in its own header, so that one warning is left to the Linux build of the same sources.
+        "$WIN_CC" "${WARNINGS[@]}" -Wno-float-conversion -shared -I "$FMI_HEADERS" -I "$sources" \
+            "$sources"/*.c -o "$output" -static-libgcc -s -Wl,--no-undefined -Wl,--no-insert-timestamp ;;
+    *) echo "build.sh: unknown toolchain $toolchain" >&2; exit 1 ;;
+    esac
+}
+
+library_suffix() { case $1 in linux) echo so ;; windows) echo dll ;; esac; }
+
+# build_fmu NAME MODEL_DESCRIPTION STAGE SOURCE...: compile for every platform and package build/NAME.fmu
 build_fmu() {
     local name=$1 description=$2 stage=$3
     shift 3
     rm -rf "$stage"
-    mkdir -p "$stage/binaries/linux64" "$stage/sources"
+    mkdir -p "$stage/sources"
     cp "$description" "$stage/modelDescription.xml"
     # The C variable table is generated from modelDescription.xml, never written by hand.
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"
-    # -Wl,--no-undefined: libm must be linked here, not borrowed from the host process.
-    "$CC" -std=c99 -O2 -fPIC -shared -fvisibility=hidden \
-        -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion \
-        -I "$FMI_HEADERS" -I "$stage/sources" \
-        "$stage"/sources/*.c -o "$stage/binaries/linux64/$name.so" -Wl,--no-undefined -lm
+    local platform folder toolchain
+    for platform in $FMI2_PLATFORMS; do
+        folder=${platform%%:*} toolchain=${platform##*:}
+        mkdir -p "$stage/binaries/$folder"
+        compile_binary "$toolchain" "$stage/sources" "$stage/binaries/$folder/$name.$(library_suffix "$toolchain")"
+    done
     zip_folder "$stage" "$BUILD/$name.fmu"
     echo "built $BUILD/$name.fmu"
 }

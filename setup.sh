@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
-# Install what the FMU, the harness and the tests need: the Python requirements, and
-# Intel TBB's runtime (libtbb.so.12), which the Ecos engine (ecospy) loads.
+# Install what the FMUs, the harness and the tests need: the Python requirements; Intel TBB's runtime
+# (libtbb.so.12), which the Ecos engine (ecospy) loads; the mingw-w64 cross compiler, which builds the
+# FMUs' Windows DLLs; and Wine, which runs the C drivers against those DLLs in the tests.
+# Each is installed only when missing, so running it again changes nothing.
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PYTHON=${PYTHON:-python3}
 "$PYTHON" -m pip install --quiet -r requirements.txt
 
-if ! ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12'; then
-    if command -v apt-get >/dev/null; then
-        SUDO=""
-        [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-        $SUDO apt-get update -qq
-        $SUDO apt-get install -y -qq libtbb12 >/dev/null
-    else
-        echo "setup.sh: install Intel TBB's runtime (libtbb.so.12) by hand: the Ecos tests need it" >&2
+missing=()
+ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12' || missing+=(libtbb12)
+command -v x86_64-w64-mingw32-gcc >/dev/null || missing+=(gcc-mingw-w64-x86-64)
+command -v wine64 >/dev/null || [ -x /usr/lib/wine/wine64 ] || missing+=(wine64)
+if [ ${#missing[@]} -gt 0 ]; then
+    if ! command -v apt-get >/dev/null; then
+        echo "setup.sh: install by hand (no apt-get here): ${missing[*]} (Debian names)" >&2
         exit 1
     fi
+    SUDO=""
+    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-echo "setup.sh: Python requirements and libtbb12 are installed"
+echo "setup.sh: Python requirements, libtbb12, gcc-mingw-w64-x86-64 and wine64 are installed"

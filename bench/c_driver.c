@@ -7,7 +7,7 @@
  * state and the peak resident memory of the process; --trajectory writes t, x, z of the last
  * flight at every communication point (outside the timing).
  */
-#include <dlfcn.h>
+#include "../tests/c/portable_dl.h" /* dlopen, or LoadLibrary on Windows */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

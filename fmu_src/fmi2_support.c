@@ -1,9 +1,21 @@
+/* MinGW: C99 formatting (%zu) from mingw-w64's own printf, linked in statically, not the msvcrt's. */
+#if defined(__MINGW32__) && !defined(__USE_MINGW_ANSI_STDIO)
+#define __USE_MINGW_ANSI_STDIO 1
+#endif
 #include "fmi2_support.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#if defined(__MINGW32__)
+/* mingw-w64's own pow (libmingwex) works in x87 extended precision, so its last bits depend on the
+ * calling thread's x87 precision control, which hosts set differently: the same flight would not be
+ * bit for bit the same in every thread. The C runtime DLL's pow (SSE2) depends on no such state. */
+extern double (*__MINGW_IMP_SYMBOL(pow))(double, double);
+double pow(double x, double y) { return __MINGW_IMP_SYMBOL(pow)(x, y); }
+#endif
 
 static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};
 #define N_CATEGORIES 4

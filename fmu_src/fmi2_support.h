@@ -41,7 +41,9 @@ void *fmu_instantiate(size_t size, fmi2String instanceName, fmi2Type fmuType, fm
 void fmu_free(void *instance);
 
 void fmu_log(const FmuHost *host, fmi2Status status, unsigned category, const char *fmt, ...)
-#if defined(__GNUC__)
+#if defined(__MINGW32__)
+    __attribute__((format(gnu_printf, 4, 5))) /* C99 formats: fmi2_support.c uses mingw-w64's printf */
+#elif defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;

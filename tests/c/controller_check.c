@@ -3,7 +3,7 @@
  * tests/test_system.py plainly, under AddressSanitizer + UBSan and under valgrind.
  * usage: controller_check BallastController.so
  */
-#include <dlfcn.h>
+#include "portable_dl.h"
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>

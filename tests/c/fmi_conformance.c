@@ -7,9 +7,8 @@
  *
  * usage: fmi_conformance Glider.so [case ...]     (no case: all; "list": names)
  */
-#include <dlfcn.h>
+#include "portable_dl.h"
 #include <math.h>
-#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>

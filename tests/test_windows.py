@@ -1,0 +1,133 @@
+"""The Windows DLLs: what they import and export, and the C drivers cross-compiled with mingw-w64 and run
+against them under Wine: every conformance case passes, the controller's checks pass, and the paper's
+saw-tooth flown by the DLL equals the Linux binary's."""
+
+import os
+import re
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import FMI_HEADERS, REPO
+from test_conformance import CASES
+
+WIN_CC = "x86_64-w64-mingw32-gcc"
+OBJDUMP = "x86_64-w64-mingw32-objdump"
+GLIDER = REPO / "build" / "fmu"
+CONTROLLER = REPO / "build" / "controller_fmu"
+# What every Windows process has: the kernel and the C runtime (msvcrt, or the UCRT's api sets).
+SYSTEM_DLLS = re.compile(r"(kernel32|msvcrt|ucrtbase|api-ms-win-crt-[a-z0-9-]+)\.dll", re.IGNORECASE)
+
+
+def find_wine():
+    for candidate in (shutil.which("wine64"), "/usr/lib/wine/wine64", shutil.which("wine")):
+        if candidate and os.access(candidate, os.X_OK):
+            return candidate
+    pytest.fail("no Wine: run ./setup.sh (it installs Debian's wine64)")
+
+
+@pytest.fixture(scope="session")
+def wine(tmp_path_factory):
+    """A quiet Wine in its own prefix, booted once for the session; returns a runner of Windows programs."""
+    executable = find_wine()
+    env = {**os.environ, "WINEPREFIX": str(tmp_path_factory.mktemp("wineprefix")), "WINEDEBUG": "-all",
+           "WINEDLLOVERRIDES": "mscoree,mshtml="}  # no Mono or Gecko installer prompts
+    subprocess.run([executable, "wineboot", "--init"], env=env, check=True, capture_output=True, timeout=300)
+
+    def run(*command, timeout=600):
+        return subprocess.run([executable, *map(str, command)], env=env, capture_output=True, text=True,
+                              timeout=timeout)
+
+    yield run
+    wineserver = Path(executable).with_name("wineserver")
+    subprocess.run([str(wineserver) if wineserver.exists() else "wineserver", "-k"], env=env, timeout=60)
+
+
+def windows_path(path):
+    return "Z:" + str(path).replace("/", "\\")
+
+
+def cross_compile(source, sources_dir, output, extra=()):
+    # C99 printf from mingw-w64 (the drivers print %zu and %.17g), linked statically with the rest.
+    subprocess.run([WIN_CC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-D__USE_MINGW_ANSI_STDIO=1",
+                    "-I", FMI_HEADERS, "-I", str(sources_dir), str(source), "-o", str(output), "-static", *extra],
+                   check=True)
+    return output
+
+
+@pytest.fixture(scope="module")
+def drivers(fmu, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("windows_drivers")
+    return {
+        "conformance": cross_compile(REPO / "tests/c/fmi_conformance.c", GLIDER / "sources", folder / "conformance.exe"),
+        "controller": cross_compile(REPO / "tests/c/controller_check.c", CONTROLLER / "sources",
+                                    folder / "controller_check.exe"),
+        # clock_gettime comes from winpthread, linked statically into the driver (never into the FMU).
+        "bench": cross_compile(REPO / "bench/c_driver.c", GLIDER / "sources", folder / "c_driver.exe", ["-lpthread"]),
+    }
+
+
+def pe_tables(dll):
+    dump = subprocess.run([OBJDUMP, "-p", str(dll)], capture_output=True, text=True, check=True).stdout
+    imports = re.findall(r"DLL Name: (\S+)", dump)
+    exports_section = dump.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+    exports = re.findall(r"^\s+\[\s*\d+\]\s+(\S+)$", exports_section, re.MULTILINE)
+    return imports, exports
+
+
+def linux_exports(library):
+    symbols = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True,
+                             check=True).stdout
+    return sorted(line.split()[-1] for line in symbols.splitlines() if line.split()[1] == "T")
+
+
+@pytest.mark.parametrize("name", ["Glider", "BallastController"])
+def test_every_fmu_carries_a_windows_dll_beside_the_linux_library(fmu, name):
+    with zipfile.ZipFile(REPO / "build" / f"{name}.fmu") as z:
+        names = set(z.namelist())
+    assert f"binaries/linux64/{name}.so" in names and f"binaries/win64/{name}.dll" in names
+
+
+@pytest.mark.parametrize("stage, name", [(GLIDER, "Glider"), (CONTROLLER, "BallastController")])
+def test_the_dll_imports_only_windows_system_dlls_and_exports_what_the_linux_library_does(fmu, stage, name):
+    imports, exports = pe_tables(stage / "binaries" / "win64" / f"{name}.dll")
+    assert imports and all(SYSTEM_DLLS.fullmatch(dll) for dll in imports), imports  # no libgcc, no winpthread
+    assert exports and all(symbol.startswith("fmi2") for symbol in exports), exports
+    assert sorted(exports) == linux_exports(stage / "binaries" / "linux64" / f"{name}.so")
+
+
+def test_the_conformance_driver_passes_every_case_under_wine(wine, drivers):
+    result = wine(drivers["conformance"], windows_path(GLIDER / "binaries/win64/Glider.dll"))
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    for case in CASES:
+        assert f"PASS {case}\n" in result.stdout, case
+    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+
+
+def test_the_controller_checks_pass_under_wine(wine, drivers):
+    result = wine(drivers["controller"], windows_path(CONTROLLER / "binaries/win64/BallastController.dll"))
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert "1 passed, 0 failed" in result.stdout
+
+
+def test_the_dll_flies_the_linux_binarys_saw_tooth_under_wine(wine, drivers, tmp_path):
+    linux_driver = tmp_path / "c_driver"
+    subprocess.run(["cc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=200809L", "-I", FMI_HEADERS, "-I",
+                    str(GLIDER / "sources"), str(REPO / "bench/c_driver.c"), "-o", str(linux_driver), "-ldl", "-lm"],
+                   check=True)
+    flight = ["--stop-time", "2000", "--repeat", "1", "--trajectory"]
+    subprocess.run([str(linux_driver), GLIDER / "binaries/linux64/Glider.so", *flight, tmp_path / "linux.csv"],
+                   check=True, capture_output=True)
+    result = wine(drivers["bench"], windows_path(GLIDER / "binaries/win64/Glider.dll"), *flight,
+                  windows_path(tmp_path / "windows.csv"))
+    assert result.returncode == 0, result.stdout + result.stderr
+    linux = np.loadtxt(tmp_path / "linux.csv", delimiter=",", skiprows=1)
+    windows = np.loadtxt(tmp_path / "windows.csv", delimiter=",", skiprows=1)
+    assert linux.shape == windows.shape == (2001, 3)
+    assert np.ptp(linux[:, 2]) > 20  # a real saw-tooth: four dives and climbs of tens of metres
+    np.testing.assert_array_equal(windows[:, 0], linux[:, 0])
+    np.testing.assert_allclose(windows[:, 1:], linux[:, 1:], rtol=0, atol=1e-9)
