@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build the FMUs: build/Glider.fmu and build/BallastController.fmu, each with modelDescription.xml,
 # binaries/linux64/<id>.so, binaries/win64/<id>.dll (cross-compiled with mingw-w64) and sources/
-# (so fmpy can rebuild it elsewhere); then the SSP system of the two.
+# (so fmpy can rebuild it elsewhere), documentation/index.html and model.png; then the SSP system of
+# the two and the FMI cross-check tree build/cross-check/.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -22,6 +23,11 @@ command -v "$WIN_CC" >/dev/null || {
 FMI_HEADERS=$("$PYTHON" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))' 2>/dev/null) || {
     echo "build.sh: fmpy is not installed for $PYTHON; run: $PYTHON -m pip install -r requirements.txt" >&2; exit 1; }
 [ -f "$FMI_HEADERS/fmi2Functions.h" ] || { echo "build.sh: no fmi2Functions.h in $FMI_HEADERS" >&2; exit 1; }
+
+# One timestamp for all the build writes (generationDateAndTime, the zip entries): the last commit's,
+# so that two builds of one commit are the same bytes.
+SOURCE_DATE_EPOCH=${SOURCE_DATE_EPOCH:-$(git log -1 --format=%ct 2>/dev/null || date +%s)}
+export SOURCE_DATE_EPOCH
 
 WARNINGS=(-std=c99 -O2 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -45,10 +51,12 @@ compile_binary() {
 
 library_suffix() { case $1 in linux) echo so ;; windows) echo dll ;; esac; }
 
-# build_fmu NAME MODEL_DESCRIPTION STAGE SOURCE...: compile for every platform and package build/NAME.fmu
+# build_fmu NAME MODEL_DESCRIPTION STAGE PICTURE SOURCE...: compile for every platform, add what hosts
+# show (tools/package_fmu.py: stamped modelDescription.xml, documentation/index.html with the README
+# sections README_SECTIONS, model.png of PICTURE) and package build/NAME.fmu
 build_fmu() {
-    local name=$1 description=$2 stage=$3
-    shift 3
+    local name=$1 description=$2 stage=$3 picture=$4
+    shift 4
     rm -rf "$stage"
     mkdir -p "$stage/sources"
     cp "$description" "$stage/modelDescription.xml"
@@ -61,23 +69,34 @@ build_fmu() {
         mkdir -p "$stage/binaries/$folder"
         compile_binary "$toolchain" "$stage/sources" "$stage/binaries/$folder/$name.$(library_suffix "$toolchain")"
     done
+    local sections=() heading
+    for heading in "${README_SECTIONS[@]}"; do
+        case $heading in --*) sections+=("$heading") ;; *) sections+=(--section "$heading") ;; esac
+    done
+    "$PYTHON" tools/package_fmu.py "$stage" --picture "$picture" "${sections[@]}"
     zip_folder "$stage" "$BUILD/$name.fmu"
     echo "built $BUILD/$name.fmu"
 }
 
 zip_folder() {
     "$PYTHON" - "$1" "$2" <<'PY'
-import os, sys, zipfile
+import os, sys, time, zipfile
 folder, target = sys.argv[1], sys.argv[2]
+stamp = time.gmtime(max(int(os.environ["SOURCE_DATE_EPOCH"]), 315532800))[:6]  # zip dates start in 1980
 with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
     for path, _, files in sorted(os.walk(folder)):
         for name in sorted(files):
-            z.write(os.path.join(path, name), os.path.relpath(os.path.join(path, name), folder))
+            entry = zipfile.ZipInfo(os.path.relpath(os.path.join(path, name), folder), stamp)
+            entry.external_attr = 0o644 << 16
+            with open(os.path.join(path, name), "rb") as f:
+                z.writestr(entry, f.read(), zipfile.ZIP_DEFLATED)
 PY
 }
 
-build_fmu "$MODEL" modelDescription.xml "$STAGE" fmu_src/*.c fmu_src/*.h
-build_fmu BallastController controller_src/modelDescription.xml "$BUILD/controller_fmu" \
+README_SECTIONS=(--intro "The model, and every choice the paper left open")
+build_fmu "$MODEL" modelDescription.xml "$STAGE" sawtooth fmu_src/*.c fmu_src/*.h
+README_SECTIONS=("The glider in a system of FMUs")
+build_fmu BallastController controller_src/modelDescription.xml "$BUILD/controller_fmu" controller \
     controller_src/*.c fmu_src/fmi2_support.c fmu_src/fmi2_support.h fmu_src/variable_table.h
 
 # The mission as a system of the two FMUs (SSP 1.0): the structure is systems/SystemStructure.ssd.
@@ -87,3 +106,7 @@ cp systems/SystemStructure.ssd "$BUILD/ssp/"
 cp "$BUILD/$MODEL.fmu" "$BUILD/BallastController.fmu" "$BUILD/ssp/resources/"
 zip_folder "$BUILD/ssp" systems/mission.ssp
 echo "built systems/mission.ssp"
+
+# The FMI cross-check tree of the glider: the FMU with its input, reference flight and options.
+"$PYTHON" tools/cross_check.py --fmu "$BUILD/$MODEL.fmu" --out "$BUILD/cross-check" >/dev/null
+echo "built $BUILD/cross-check"

@@ -1,0 +1,82 @@
+"""What hosts show: fmpy's validation, the stamped modelDescription.xml, documentation/index.html generated from
+modelDescription.xml and the README, model.png, and builds of one commit that are the same bytes."""
+
+import datetime
+import hashlib
+import html
+import os
+import re
+import subprocess
+import zipfile
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+from matplotlib.image import imread
+
+from conftest import REPO
+
+FMUS = {"Glider": REPO / "modelDescription.xml", "BallastController": REPO / "controller_src/modelDescription.xml"}
+SECTION = {"Glider": "The model, and every choice the paper left open", "BallastController": "The glider in a system of FMUs"}
+
+
+def packaged(name, member):
+    with zipfile.ZipFile(REPO / "build" / f"{name}.fmu") as z:
+        return z.read(member)
+
+
+def git(*args):
+    return subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True, check=True).stdout.strip()
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmpy_validates_every_fmu(fmu, name):
+    assert validate_fmu(str(REPO / "build" / f"{name}.fmu")) == []
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_the_packaged_description_is_the_source_stamped_with_tool_version_and_commit_time(fmu, name):
+    text = packaged(name, "modelDescription.xml").decode()
+    epoch = int(os.environ.get("SOURCE_DATE_EPOCH") or git("log", "-1", "--format=%ct"))
+    when = datetime.datetime.fromtimestamp(epoch, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    assert f'generationTool="GliderFMU {git("describe", "--always", "--dirty")}"' in text
+    assert f'generationDateAndTime="{when}"' in text
+    unstamped = re.sub(r'\s+generation(Tool|DateAndTime)="[^"]*"', "", text)
+    assert unstamped == re.sub(r'\s+generationTool="[^"]*"', "", FMUS[name].read_text())
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_the_documentation_lists_every_variable_with_unit_and_default_and_the_readme_section(fmu, name):
+    page = packaged(name, "documentation/index.html").decode()
+    rows = {re.search(r"<code>(.*?)</code>", row).group(1): re.findall(r"<td>(.*?)</td>", row)
+            for row in re.findall(r"<tr><td>.*?</tr>", page)}
+    model = read_model_description(str(FMUS[name]))
+    assert sorted(rows) == sorted(v.name for v in model.modelVariables)
+    for v in model.modelVariables:
+        _, causality, variability, unit, default, description = rows[v.name]
+        assert (causality, variability, html.unescape(unit)) == (v.causality, v.variability, v.unit or ""), v.name
+        assert default == ("" if v.start is None else str(v.start)) and html.unescape(description) == v.description
+    assert f"<h2>{html.escape(SECTION[name])}</h2>" in page
+    assert 'src="../model.png"' in page
+
+
+def test_the_glider_documentation_gives_the_pump_and_tolerance_conventions(fmu):
+    page = html.unescape(packaged("Glider", "documentation/index.html").decode())
+    assert "pump_rate = 0.05 kg/s" in page and "Capacity and pump" in page
+    assert "Error scale" in page and "tolerance" in page and "Rosenbrock" in page
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_model_png_is_a_picture_at_the_fmu_root(fmu, tmp_path, name):
+    (tmp_path / "model.png").write_bytes(packaged(name, "model.png"))
+    picture = imread(tmp_path / "model.png")
+    assert picture.shape[:2] == (360, 600) and picture.std() > 0.05  # a drawing, not a blank
+
+
+def test_two_builds_of_one_commit_are_the_same_bytes(fmu):
+    def digests():
+        return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted((REPO / "build").glob("*.fmu"))}
+
+    before = digests()
+    subprocess.run(["bash", str(REPO / "build.sh")], check=True, cwd=REPO, capture_output=True)
+    assert digests() == before and len(before) == 2
