@@ -16,6 +16,8 @@ from fmpy.util import read_csv
 from conftest import REPO
 
 TREE = REPO / "build" / "cross-check"
+# fmpy 0.3.32's cross-check module imports from a namespace SciPy has deprecated: not ours to fix.
+pytestmark = pytest.mark.filterwarnings("ignore:Please import:DeprecationWarning")
 
 
 def entry(interface, platform="linux64"):

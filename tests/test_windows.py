@@ -34,7 +34,8 @@ def find_wine():
 def wine(tmp_path_factory):
     """A quiet Wine in its own prefix, booted once for the session; returns a runner of Windows programs."""
     executable = find_wine()
-    env = {**os.environ, "WINEPREFIX": str(tmp_path_factory.mktemp("wineprefix")), "WINEDEBUG": "-all",
+    prefix = tmp_path_factory.mktemp("wineprefix")
+    env = {**os.environ, "WINEPREFIX": str(prefix), "WINEDEBUG": "-all",
            "WINEDLLOVERRIDES": "mscoree,mshtml="}  # no Mono or Gecko installer prompts
     subprocess.run([executable, "wineboot", "--init"], env=env, check=True, capture_output=True, timeout=300)
 
@@ -45,6 +46,7 @@ def wine(tmp_path_factory):
     yield run
     wineserver = Path(executable).with_name("wineserver")
     subprocess.run([str(wineserver) if wineserver.exists() else "wineserver", "-k"], env=env, timeout=60)
+    shutil.rmtree(prefix, ignore_errors=True)  # some 700 MB
 
 
 def windows_path(path):
@@ -131,3 +133,10 @@ def test_the_dll_flies_the_linux_binarys_saw_tooth_under_wine(wine, drivers, tmp
     assert np.ptp(linux[:, 2]) > 20  # a real saw-tooth: four dives and climbs of tens of metres
     np.testing.assert_array_equal(windows[:, 0], linux[:, 0])
     np.testing.assert_allclose(windows[:, 1:], linux[:, 1:], rtol=0, atol=1e-9)
+
+
+def test_build_without_the_cross_compiler_names_setup_sh_in_one_line(fmu):
+    result = subprocess.run(["bash", str(REPO / "build.sh")], cwd=REPO, capture_output=True, text=True,
+                            env={**os.environ, "WIN_CC": "no-such-mingw-gcc"})
+    assert result.returncode == 1 and result.stdout == ""
+    assert len(result.stderr.splitlines()) == 1 and "run ./setup.sh" in result.stderr
