@@ -12,8 +12,8 @@ WIN_CC=${WIN_CC:-x86_64-w64-mingw32-gcc}
 MODEL=Glider
 BUILD=build
 STAGE=$BUILD/fmu
-# The FMI 2.0 platforms: binaries/<folder>:<toolchain of compile_binary>. (FMI 3.0 names them
-# x86_64-linux and x86_64-windows, with the same toolchains.)
+# The platforms an FMU is built for, binaries/<folder>:<toolchain of compile_binary>: build_fmu builds
+# for $PLATFORMS. FMI 3.0 names the same two x86_64-linux and x86_64-windows.
 FMI2_PLATFORMS="linux64:linux win64:windows"
 
 command -v "$PYTHON" >/dev/null || { echo "build.sh: $PYTHON not found (install Python 3)" >&2; exit 1; }
@@ -64,7 +64,7 @@ build_fmu() {
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"
     local platform folder toolchain
-    for platform in $FMI2_PLATFORMS; do
+    for platform in $PLATFORMS; do
         folder=${platform%%:*} toolchain=${platform##*:}
         mkdir -p "$stage/binaries/$folder"
         compile_binary "$toolchain" "$stage/sources" "$stage/binaries/$folder/$name.$(library_suffix "$toolchain")"
@@ -93,6 +93,7 @@ with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
 PY
 }
 
+PLATFORMS=$FMI2_PLATFORMS
 README_SECTIONS=(--intro "The model, and every choice the paper left open")
 build_fmu "$MODEL" modelDescription.xml "$STAGE" sawtooth fmu_src/*.c fmu_src/*.h
 README_SECTIONS=("The glider in a system of FMUs")

@@ -61,9 +61,9 @@ its sources.
 `{model.modelName}_ref.csv` is the paper schedule of `{model.modelName}_in.csv` (the ballast command
 `ballast_mass`, kg, held over each {OUTPUT_INTERVAL:g} s step: two rows at each step's time) flown from 0 to
 {STOP_TIME:g} s by this FMU through fmpy, {how}, sampled every {OUTPUT_INTERVAL:g} s. The co-simulation and
-model-exchange references agree to 1e-4 m. It was computed with the linux64 binary; the win64 binary flies the same
-saw-tooth to 1e-9 m (the repository's tests run it under Wine). All start values are the defaults of
-modelDescription.xml.
+model-exchange references agree to 1e-4 m. It was computed with the linux64 binary; the win64 binary
+flies the paper's saw-tooth like it to 1e-9 m (in co-simulation, under Wine, in the repository's
+tests). All start values are the defaults of modelDescription.xml.
 
 ## Options
 

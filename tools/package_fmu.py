@@ -3,8 +3,9 @@
 - modelDescription.xml gets generationTool ("GliderFMU <version>", the version from git) and
   generationDateAndTime (SOURCE_DATE_EPOCH, else the last commit's time, so that builds are reproducible);
   the top-level modelDescription.xml stays the source, only the packaged copy is stamped;
-- documentation/index.html: the description (and, with --intro, the README's opening), the variables with units and defaults (from
-  modelDescription.xml) and the README's sections on the model (so nothing is written twice);
+- documentation/index.html: the description (and, with --intro, the README's opening), the variables
+  with units and defaults (from modelDescription.xml) and the README's sections on the model (so nothing
+  is written twice);
 - model.png: the paper's saw-tooth flown by the staged FMU itself, or the controller's inflection rule.
 
 usage: package_fmu.py STAGE [--intro] [--section HEADING ...] --picture sawtooth|controller
@@ -46,12 +47,14 @@ def build_time():
 
 
 def stamp(description_path):
-    """Set generationTool and generationDateAndTime on the root element, changing nothing else."""
+    """Set generationTool and generationDateAndTime on the root element (after fmiVersion), changing nothing else."""
     text = description_path.read_text(encoding="utf-8")
     start = re.search(r"<fmiModelDescription\b[^>]*>", text)
+    if not start or "fmiVersion=" not in start.group(0):
+        sys.exit(f"package_fmu.py: {description_path} has no <fmiModelDescription fmiVersion=...>")
     tag = re.sub(r'\s+generation(Tool|DateAndTime)="[^"]*"', "", start.group(0))
-    stamped = tag.replace('fmiVersion="2.0"', f'fmiVersion="2.0"\n  generationTool="{TOOL} {build_version()}"'
-                          f'\n  generationDateAndTime="{build_time()}"', 1)
+    stamped = re.sub(r'(fmiVersion="[^"]*")', lambda m: f'{m.group(1)}\n  generationTool="{TOOL} {build_version()}"'
+                     f'\n  generationDateAndTime="{build_time()}"', tag, count=1)
     description_path.write_text(text[:start.start()] + stamped + text[start.end():], encoding="utf-8")
 
 
@@ -115,7 +118,7 @@ code, pre {{ background: #f4f4f4; }}
 {html.escape(model.generationDateAndTime)}.</p>
 <p><img src="../model.png" alt="{html.escape(model.modelName)}" style="max-width: 100%"></p>
 <h2>Variables</h2>
-<p>Parameters are fixed: set them before fmi2ExitInitializationMode. The default is the start value.</p>
+<p>Parameters are fixed: set them before initialization ends. The default is the start value.</p>
 <table>
 <tr><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>default</th><th>description</th></tr>
 {variable_rows(model)}
@@ -151,8 +154,10 @@ def plot_controller(model, axes):
     axes.plot([bottom, bottom], [heavy, light], "k:", [top, top], [light, heavy], "k:")
     axes.text((top + bottom) / 2, heavy, "dive: heavy", ha="center", va="bottom")
     axes.text((top + bottom) / 2, light, "climb: light", ha="center", va="top")
+    axes.text(bottom, (heavy + light) / 2, f" target_depth\n {bottom:g} m", ha="left", va="center")
+    axes.text(top, (heavy + light) / 2, f" surface_depth\n {top:g} m", ha="left", va="center")
     axes.set(xlabel="depth (m)", ylabel="ballast_command (kg)", title="BallastController: inflections",
-             xlim=(0, bottom * 1.15), ylim=(light - 0.4, heavy + 0.4))
+             xlim=(0, bottom * 1.3), ylim=(light - 0.4, heavy + 0.4))
 
 
 def write_picture(stage, model, picture):
