@@ -1,55 +1,103 @@
 #!/usr/bin/env bash
-# Build the glider FMU: build/Glider.fmu with modelDescription.xml,
-# binaries/linux64/Glider.so and sources/ (so fmpy can rebuild it elsewhere).
+# Build the FMUs: build/Glider.fmu and build/BallastController.fmu, each with modelDescription.xml,
+# binaries/linux64/<id>.so, binaries/win64/<id>.dll (cross-compiled with mingw-w64) and sources/
+# (so fmpy can rebuild it elsewhere), documentation/index.html and model.png; then the SSP system of
+# the two and the FMI cross-check tree build/cross-check/.
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PYTHON=${PYTHON:-python3}
 CC=${CC:-cc}
+WIN_CC=${WIN_CC:-x86_64-w64-mingw32-gcc}
 MODEL=Glider
 BUILD=build
 STAGE=$BUILD/fmu
+# The platforms an FMU is built for, binaries/<folder>:<toolchain of compile_binary>: build_fmu builds
+# for $PLATFORMS. FMI 3.0 names the same two x86_64-linux and x86_64-windows.
+FMI2_PLATFORMS="linux64:linux win64:windows"
 
 command -v "$PYTHON" >/dev/null || { echo "build.sh: $PYTHON not found (install Python 3)" >&2; exit 1; }
 command -v "$CC" >/dev/null || { echo "build.sh: C compiler '$CC' not found (install gcc, or set CC)" >&2; exit 1; }
+command -v "$WIN_CC" >/dev/null || {
+    echo "build.sh: the Windows cross compiler '$WIN_CC' is missing: run ./setup.sh (it installs gcc-mingw-w64-x86-64)" >&2; exit 1; }
 FMI_HEADERS=$("$PYTHON" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))' 2>/dev/null) || {
     echo "build.sh: fmpy is not installed for $PYTHON; run: $PYTHON -m pip install -r requirements.txt" >&2; exit 1; }
 [ -f "$FMI_HEADERS/fmi2Functions.h" ] || { echo "build.sh: no fmi2Functions.h in $FMI_HEADERS" >&2; exit 1; }
 
-# build_fmu NAME MODEL_DESCRIPTION STAGE SOURCE...: compile and package build/NAME.fmu
+# One timestamp for all the build writes (generationDateAndTime, the zip entries): the last commit's,
+# so that two builds of one commit are the same bytes.
+SOURCE_DATE_EPOCH=${SOURCE_DATE_EPOCH:-$(git log -1 --format=%ct 2>/dev/null || date +%s)}
+export SOURCE_DATE_EPOCH
+
+WARNINGS=(-std=c99 -O3 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+
+# compile_binary TOOLCHAIN SOURCES_DIR OUTPUT: the FMU's shared library for one platform
+compile_binary() {
+    local toolchain=$1 sources=$2 output=$3
+    case $toolchain in
+    linux)
+        # -Wl,--no-undefined: libm must be linked here, not borrowed from the host process.
+        "$CC" "${WARNINGS[@]}" -fPIC -shared -fvisibility=hidden -I "$FMI_HEADERS" -I "$sources" \
+            "$sources"/*.c -o "$output" -Wl,--no-undefined -lm ;;
+    windows)
+        # Only the fmi2* functions are exported (FMI2_Export is dllexport); libgcc is linked in, so the
+        # DLL imports only KERNEL32 and msvcrt. mingw's type-generic isfinite() trips -Wfloat-conversion
+        # in its own header, so that one warning is left to the Linux build of the same sources.
+        "$WIN_CC" "${WARNINGS[@]}" -Wno-float-conversion -shared -I "$FMI_HEADERS" -I "$sources" \
+            "$sources"/*.c -o "$output" -static-libgcc -s -Wl,--no-undefined -Wl,--no-insert-timestamp ;;
+    *) echo "build.sh: unknown toolchain $toolchain" >&2; exit 1 ;;
+    esac
+}
+
+library_suffix() { case $1 in linux) echo so ;; windows) echo dll ;; esac; }
+
+# build_fmu NAME MODEL_DESCRIPTION STAGE PICTURE SOURCE...: compile for every platform, add what hosts
+# show (tools/package_fmu.py: stamped modelDescription.xml, documentation/index.html with the README
+# sections README_SECTIONS, model.png of PICTURE) and package build/NAME.fmu
 build_fmu() {
-    local name=$1 description=$2 stage=$3
-    shift 3
+    local name=$1 description=$2 stage=$3 picture=$4
+    shift 4
     rm -rf "$stage"
-    mkdir -p "$stage/binaries/linux64" "$stage/sources"
+    mkdir -p "$stage/sources"
     cp "$description" "$stage/modelDescription.xml"
-    # The glider's documentation/index.html (FMI 2.0, section 2.1) is kept beside its sources.
-    if [ "$name" = "$MODEL" ]; then cp -r fmu_src/documentation "$stage/documentation"; fi
     # The C variable table is generated from modelDescription.xml, never written by hand.
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"
-    # -Wl,--no-undefined: libm must be linked here, not borrowed from the host process.
-    "$CC" -std=c99 -O3 -fPIC -shared -fvisibility=hidden \
-        -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion \
-        -I "$FMI_HEADERS" -I "$stage/sources" \
-        "$stage"/sources/*.c -o "$stage/binaries/linux64/$name.so" -Wl,--no-undefined -lm
+    local platform folder toolchain
+    for platform in $PLATFORMS; do
+        folder=${platform%%:*} toolchain=${platform##*:}
+        mkdir -p "$stage/binaries/$folder"
+        compile_binary "$toolchain" "$stage/sources" "$stage/binaries/$folder/$name.$(library_suffix "$toolchain")"
+    done
+    local sections=() heading
+    for heading in "${README_SECTIONS[@]}"; do
+        case $heading in --*) sections+=("$heading") ;; *) sections+=(--section "$heading") ;; esac
+    done
+    "$PYTHON" tools/package_fmu.py "$stage" --picture "$picture" "${sections[@]}"
     zip_folder "$stage" "$BUILD/$name.fmu"
     echo "built $BUILD/$name.fmu"
 }
 
 zip_folder() {
     "$PYTHON" - "$1" "$2" <<'PY'
-import os, sys, zipfile
+import os, sys, time, zipfile
 folder, target = sys.argv[1], sys.argv[2]
+stamp = time.gmtime(max(int(os.environ["SOURCE_DATE_EPOCH"]), 315532800))[:6]  # zip dates start in 1980
 with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
     for path, _, files in sorted(os.walk(folder)):
         for name in sorted(files):
-            z.write(os.path.join(path, name), os.path.relpath(os.path.join(path, name), folder))
+            entry = zipfile.ZipInfo(os.path.relpath(os.path.join(path, name), folder), stamp)
+            entry.external_attr = 0o644 << 16
+            with open(os.path.join(path, name), "rb") as f:
+                z.writestr(entry, f.read(), zipfile.ZIP_DEFLATED)
 PY
 }
 
-build_fmu "$MODEL" modelDescription.xml "$STAGE" fmu_src/*.c fmu_src/*.h
-build_fmu BallastController controller_src/modelDescription.xml "$BUILD/controller_fmu" \
+PLATFORMS=$FMI2_PLATFORMS
+README_SECTIONS=(--intro "The model, and every choice the paper left open" "Conformance")
+build_fmu "$MODEL" modelDescription.xml "$STAGE" sawtooth fmu_src/*.c fmu_src/*.h
+README_SECTIONS=("The glider in a system of FMUs")
+build_fmu BallastController controller_src/modelDescription.xml "$BUILD/controller_fmu" controller \
     controller_src/*.c fmu_src/fmi2_support.c fmu_src/fmi2_support.h fmu_src/variable_table.h
 
 # The mission as a system of the two FMUs (SSP 1.0): the structure is systems/SystemStructure.ssd.
@@ -59,3 +107,7 @@ cp systems/SystemStructure.ssd "$BUILD/ssp/"
 cp "$BUILD/$MODEL.fmu" "$BUILD/BallastController.fmu" "$BUILD/ssp/resources/"
 zip_folder "$BUILD/ssp" systems/mission.ssp
 echo "built systems/mission.ssp"
+
+# The FMI cross-check tree of the glider: the FMU with its input, reference flight and options.
+"$PYTHON" tools/cross_check.py --fmu "$BUILD/$MODEL.fmu" --out "$BUILD/cross-check" >/dev/null
+echo "built $BUILD/cross-check"
