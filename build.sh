@@ -93,12 +93,18 @@ with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
 PY
 }
 
+# Every FMU is a model (fmu_src/glider/, fmu_src/controller/: no FMI in them) behind one FMI layer
+# (fmu_src/common/fmi2_layer.c or fmi3_layer.c) and the support both layers share.
+COMMON=(fmu_src/common/fmu_support.c fmu_src/common/fmu_support.h fmu_src/common/fmu_model.h
+        fmu_src/common/variable_table.h)
+
 PLATFORMS=$FMI2_PLATFORMS
 README_SECTIONS=(--intro "The model, and every choice the paper left open" "Conformance")
-build_fmu "$MODEL" modelDescription.xml "$STAGE" sawtooth fmu_src/*.c fmu_src/*.h
+build_fmu "$MODEL" modelDescription.xml "$STAGE" sawtooth fmu_src/glider/*.c fmu_src/glider/*.h \
+    "${COMMON[@]}" fmu_src/common/fmi2_layer.c
 README_SECTIONS=("The glider in a system of FMUs")
-build_fmu BallastController controller_src/modelDescription.xml "$BUILD/controller_fmu" controller \
-    controller_src/*.c fmu_src/fmi2_support.c fmu_src/fmi2_support.h fmu_src/variable_table.h
+build_fmu BallastController fmu_src/controller/modelDescription.xml "$BUILD/controller_fmu" controller \
+    fmu_src/controller/*.c "${COMMON[@]}" fmu_src/common/fmi2_layer.c
 
 # The mission as a system of the two FMUs (SSP 1.0): the structure is systems/SystemStructure.ssd.
 rm -rf "$BUILD/ssp"

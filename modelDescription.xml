@@ -17,8 +17,9 @@
     <SourceFiles>
       <File name="glider_physics.c"/>
       <File name="ode.c"/>
-      <File name="fmi2_glider.c"/>
-      <File name="fmi2_support.c"/>
+      <File name="glider_model.c"/>
+      <File name="fmi2_layer.c"/>
+      <File name="fmu_support.c"/>
     </SourceFiles>
   </ModelExchange>
 
@@ -33,8 +34,9 @@
     <SourceFiles>
       <File name="glider_physics.c"/>
       <File name="ode.c"/>
-      <File name="fmi2_glider.c"/>
-      <File name="fmi2_support.c"/>
+      <File name="glider_model.c"/>
+      <File name="fmi2_layer.c"/>
+      <File name="fmu_support.c"/>
     </SourceFiles>
   </CoSimulation>
 

@@ -19,7 +19,7 @@ def test_fmu_contents(fmu):
     names = set(zipfile.ZipFile(fmu).namelist())
     assert "modelDescription.xml" in names
     assert "binaries/linux64/Glider.so" in names
-    for source in ("glider_physics.c", "ode.c", "fmi2_glider.c", "model_variables.h"):
+    for source in ("glider_physics.c", "ode.c", "glider_model.c", "fmi2_layer.c", "model_variables.h"):
         assert f"sources/{source}" in names
 
 

@@ -20,7 +20,7 @@ sys.path.insert(0, str(REPO / "fmu_src"))
 import generate_variables  # noqa: E402
 
 GLIDER_MD = REPO / "modelDescription.xml"
-CONTROLLER_MD = REPO / "controller_src" / "modelDescription.xml"
+CONTROLLER_MD = REPO / "fmu_src" / "controller" / "modelDescription.xml"
 BUILD = REPO / "build"
 
 

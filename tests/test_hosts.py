@@ -16,7 +16,7 @@ from matplotlib.image import imread
 
 from conftest import REPO
 
-FMUS = {"Glider": REPO / "modelDescription.xml", "BallastController": REPO / "controller_src/modelDescription.xml"}
+FMUS = {"Glider": REPO / "modelDescription.xml", "BallastController": REPO / "fmu_src/controller/modelDescription.xml"}
 SECTION = {"Glider": "The model, and every choice the paper left open", "BallastController": "The glider in a system of FMUs"}
 
 

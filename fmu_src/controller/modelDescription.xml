@@ -13,8 +13,9 @@
     canHandleVariableCommunicationStepSize="true"
     canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
-      <File name="fmi2_controller.c"/>
-      <File name="fmi2_support.c"/>
+      <File name="controller_model.c"/>
+      <File name="fmi2_layer.c"/>
+      <File name="fmu_support.c"/>
     </SourceFiles>
   </CoSimulation>
 

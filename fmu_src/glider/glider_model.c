@@ -1,0 +1,452 @@
+/*
+ * The glider as a model of the FMI layers (fmu_model.h): its variables by value reference, the
+ * checks on what is set, initialization, the communication step on the integrator, derivatives
+ * for model exchange, and its state as plain bytes. No FMI version in here.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmu_model.h"
+#include "glider_physics.h"
+#include "ode.h"
+
+/* Compile-time check: modelDescription.xml and glider_physics.h agree on the continuous states. */
+typedef char model_description_has_the_physics_states[(N_MODEL_STATES == GLIDER_N_STATES) ? 1 : -1];
+
+static const unsigned STATE_VRS[GLIDER_N_STATES] = MODEL_STATE_VRS;
+static const unsigned DERIVATIVE_VRS[GLIDER_N_STATES] = MODEL_DERIVATIVE_VRS;
+static const unsigned INPUT_VRS[N_MODEL_INPUTS] = MODEL_INPUT_VRS;
+
+/* Everything that an FMU state saves: the simulation, and nothing of the host's. */
+typedef struct {
+    double values[N_VARIABLES];      /* every variable, indexed by value reference */
+    double state[GLIDER_N_STATES];
+    OdeSolver solver;
+    double time;
+    double stop_time;
+    double experiment_tolerance;     /* from the experiment set-up, 0 if not given */
+    /* Each input between communication points: values[INPUT_VRS[j]] + rate[j] * (t - since[j]). */
+    double rate[N_MODEL_INPUTS];
+    double since[N_MODEL_INPUTS];
+    int stop_time_defined;
+    int outputs_stale;               /* values[] of outputs need recomputing */
+    int input_changed;               /* an input's function changed since the last step */
+    /* the input functions the last step flew */
+    double integrated_value[N_MODEL_INPUTS], integrated_rate[N_MODEL_INPUTS], integrated_time[N_MODEL_INPUTS];
+} Core;
+
+struct Model {
+    const FmuHost *host;
+    Core core;
+    GliderParams params;             /* derived from core.values */
+};
+
+#define log_message(m, ...) fmu_log((m)->host, __VA_ARGS__)
+#define LOG_ERROR_MSG(m, ...) fmu_log((m)->host, FMU_ERROR, LOG_ERROR, __VA_ARGS__)
+
+/* ------------------------------------------------------------------ model glue */
+
+static void params_from_values(Model *m) {
+    const double *v = m->core.values;
+    GliderParams *p = &m->params;
+    p->m_h = v[VR_m_h];
+    p->x_CB_h = v[VR_x_CB_h];
+    p->z_CB_h = v[VR_z_CB_h];
+    p->I_CM_h = v[VR_I_CM_h];
+    p->z_CB_tank = v[VR_z_CB_tank];
+    p->x_CB_tank_empty = v[VR_x_CB_tank_empty];
+    p->x_CB_tank_full = v[VR_x_CB_tank_full];
+    p->tank_capacity = v[VR_tank_capacity];
+    p->pump_rate = v[VR_pump_rate];
+    p->pump_time_constant = v[VR_pump_time_constant];
+    p->g = v[VR_g];
+    p->v = v[VR_v];
+    p->rho = v[VR_rho];
+    p->K_D0 = v[VR_K_D0];
+    p->K_D = v[VR_K_D];
+    p->K_alpha = v[VR_K_alpha];
+    p->K_M = v[VR_K_M];
+    p->K_Q = v[VR_K_Q];
+    p->added_mass_U = v[VR_added_mass_U];
+    p->added_mass_W = v[VR_added_mass_W];
+    p->added_inertia_Q = v[VR_added_inertia_Q];
+    glider_derive(p);
+}
+
+/* Clamp a ballast command into [0, capacity]; 1 if it had to be clamped. */
+static int clamp_command(double capacity, double *command) {
+    if (*command < 0.0) { *command = 0.0; return 1; }
+    if (capacity > 0.0 && *command > capacity) { *command = capacity; return 1; }
+    return 0;
+}
+
+/* -1, or the index of vr among the inputs. */
+static int input_index(unsigned vr) {
+    for (int j = 0; j < N_MODEL_INPUTS; j++)
+        if (INPUT_VRS[j] == vr) return j;
+    return -1;
+}
+
+/* Input j at time t: the value set, plus its ramp; the ballast command clamped into the tank. */
+static double input_at(const Model *m, int j, double t) {
+    const Core *k = &m->core;
+    double value = k->values[INPUT_VRS[j]] + k->rate[j] * (t - k->since[j]);
+    if (INPUT_VRS[j] == VR_ballast_mass) clamp_command(m->params.tank_capacity, &value);
+    return value;
+}
+
+static double command_at(const Model *m, double t) { return input_at(m, input_index(VR_ballast_mass), t); }
+
+static void compute_outputs(Model *m) {
+    Core *k = &m->core;
+    GliderPoint pt;
+    GliderInvariants inv;
+    double ds[GLIDER_N_STATES];
+    double *v = k->values;
+    const double *s = k->state;
+    double command = command_at(m, k->time);
+    glider_evaluate(&m->params, s, command, &pt);
+    glider_invariants(&m->params, s, &pt, &inv);
+    glider_derivatives(&m->params, s, command, ds);
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        v[STATE_VRS[i]] = s[i];
+        v[DERIVATIVE_VRS[i]] = ds[i];
+    }
+    v[VR_U] = pt.U;
+    v[VR_W] = pt.W;
+    v[VR_speed] = pt.speed;
+    v[VR_alpha] = pt.alpha;
+    v[VR_glide_path_angle] = s[STATE_THETA] - pt.alpha;
+    v[VR_x_CB_tank] = pt.x_CB_tank;
+    v[VR_x_CB_CM] = pt.x_CB_CM;
+    v[VR_z_CB_CM] = pt.z_CB_CM;
+    v[VR_net_buoyancy] = (m->params.rho * m->params.v - pt.M) * m->params.g;
+    v[VR_momentum_x] = inv.momentum_x;
+    v[VR_momentum_z] = inv.momentum_z;
+    v[VR_angular_momentum] = inv.angular_momentum;
+    v[VR_mechanical_energy] = inv.mechanical_energy;
+    v[VR_integrator_steps] = (double)k->solver.steps;
+    v[VR_rhs_evaluations] = (double)k->solver.rhs_evals;
+    v[VR_stiff_steps] = (double)k->solver.stiff_steps;
+    k->outputs_stale = 0;
+}
+
+/* The initial state: the tank holds the commanded mass, velocities from U0, W0, Q0. */
+static void initial_state(Model *m) {
+    const double *v = m->core.values;
+    params_from_values(m);
+    double command = v[VR_ballast_mass];
+    clamp_command(m->params.tank_capacity, &command);
+    glider_state_from_velocities(&m->params, v[VR_x0], v[VR_z0], v[VR_theta0], v[VR_U0], v[VR_W0],
+                                 v[VR_Q0], command, command, m->core.state);
+    m->core.outputs_stale = 1;
+}
+
+static void rhs(void *context, const signed char *side, double t, const double *y, double *dydt) {
+    const Model *m = (const Model *)context;
+    glider_derivatives_on_branch(&m->params, y, command_at(m, t), side, dydt);
+}
+
+static void switching(void *context, double t, const double *y, double *g) {
+    const Model *m = (const Model *)context;
+    glider_switching_functions(&m->params, y, command_at(m, t), g);
+}
+
+/* A value the model cannot give at these states (finite states far outside the model's range):
+ * an error in model exchange, a discard in co-simulation (the master may roll back). */
+static FmuStatus not_finite(Model *m, const char *function, const char *name, double value) {
+    FmuStatus status = m->host->model_exchange ? FMU_ERROR : FMU_DISCARD;
+    log_message(m, status, status == FMU_ERROR ? LOG_ERROR : LOG_DISCARD,
+                "%s: %s is %g at t = %.17g s: the states are outside the range the model can evaluate", function,
+                name, value, m->core.time);
+    return status;
+}
+
+/* ------------------------------------------------------------------ the contract */
+
+void model_reset(Model *m) {
+    Core *k = &m->core;
+    memset(k, 0, sizeof *k);
+    for (int i = 0; i < N_VARIABLES; i++) k->values[i] = VARIABLES[i].start;
+    initial_state(m);
+    compute_outputs(m);
+}
+
+Model *model_new(const FmuHost *host) {
+    Model *m = (Model *)calloc(1, sizeof *m);
+    if (!m) return NULL;
+    m->host = host;
+    model_reset(m);
+    return m;
+}
+
+void model_free(Model *m) { free(m); }
+
+double model_time(const Model *m) { return m->core.time; }
+
+FmuStatus model_setup_experiment(Model *m, const char *function, int tolerance_defined, double tolerance,
+                                 double start_time, int stop_time_defined, double stop_time) {
+    if (!isfinite(start_time)) {
+        LOG_ERROR_MSG(m, "%s: startTime must be finite (got %g)", function, start_time);
+        return FMU_ERROR;
+    }
+    if (stop_time_defined && !(isfinite(stop_time) && stop_time >= start_time)) {
+        LOG_ERROR_MSG(m, "%s: stopTime must be finite and not before startTime (got %g)", function, stop_time);
+        return FMU_ERROR;
+    }
+    const VariableInfo *tol = &VARIABLES[VR_tolerance]; /* the same bounds as the parameter's */
+    if (tolerance_defined && !(isfinite(tolerance) && tolerance >= tol->min && tolerance <= tol->max)) {
+        LOG_ERROR_MSG(m, "%s: tolerance must be in [%g, %g] (got %g)", function, tol->min, tol->max, tolerance);
+        return FMU_ERROR;
+    }
+    Core *k = &m->core;
+    k->time = start_time;
+    for (int j = 0; j < N_MODEL_INPUTS; j++) k->since[j] = start_time;
+    k->stop_time_defined = stop_time_defined ? 1 : 0;
+    k->stop_time = stop_time;
+    k->experiment_tolerance = tolerance_defined ? tolerance : 0.0;
+    return FMU_OK;
+}
+
+FmuStatus model_exit_initialization(Model *m, const char *function) {
+    Core *k = &m->core;
+    params_from_values(m);
+    const char *problem = glider_check_params(&m->params);
+    if (problem) {
+        LOG_ERROR_MSG(m, "%s: %s", function, problem);
+        return FMU_ERROR;
+    }
+    FmuStatus status = FMU_OK;
+    double command = k->values[VR_ballast_mass];
+    if (clamp_command(m->params.tank_capacity, &command)) {
+        log_message(m, FMU_WARNING, LOG_WARNING,
+                    "%s: ballast_mass %g kg is outside [0, tank_capacity = %g kg]; clamped to %g kg", function,
+                    k->values[VR_ballast_mass], m->params.tank_capacity, command);
+        k->values[VR_ballast_mass] = command;
+        status = FMU_WARNING;
+    }
+    /* A master's tolerance is taken only when it is tighter than the FMU's `tolerance` parameter:
+     * masters pass a tolerance whatever their user configured (0.1 and 1e-4 are common defaults),
+     * and a looser one would degrade the flight silently. A user who wants a looser tolerance sets
+     * the parameter. */
+    double rtol = k->values[VR_tolerance];
+    if (k->experiment_tolerance > 0.0 && k->experiment_tolerance < rtol) {
+        rtol = k->experiment_tolerance;
+    } else if (k->experiment_tolerance > rtol) {
+        log_message(m, FMU_WARNING, LOG_WARNING,
+                    "%s: the master's tolerance %g is looser than the FMU's tolerance "
+                    "parameter %g; integrating at %g (set the parameter to loosen it)",
+                    function, k->experiment_tolerance, rtol, rtol);
+    }
+    ode_init(&k->solver, rtol, rtol);
+    initial_state(m);
+    log_message(m, FMU_OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
+    return status;
+}
+
+FmuStatus model_get(Model *m, const char *function, int initializing, const unsigned vr[], size_t n,
+                    double value[]) {
+    if (initializing) initial_state(m); /* follow the values set so far */
+    if (m->core.outputs_stale) compute_outputs(m);
+    for (size_t i = 0; i < n; i++) value[i] = m->core.values[vr[i]];
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(value[i])) return not_finite(m, function, VARIABLES[vr[i]].name, value[i]);
+    }
+    return FMU_OK;
+}
+
+FmuStatus model_set(Model *m, const char *function, VariablePhase phase, const unsigned vr[], size_t n,
+                    const double value[], int keep_rates) {
+    Core *k = &m->core;
+    /* Check every value first, so that a rejected call changes nothing. */
+    for (size_t i = 0; i < n; i++) {
+        const VariableInfo *info = &VARIABLES[vr[i]];
+        const char *why = variable_why_not_settable(vr[i], phase);
+        if (why) {
+            LOG_ERROR_MSG(m, "%s: cannot set %s: %s", function, info->name, why);
+            return FMU_ERROR;
+        }
+        if (!isfinite(value[i])) {
+            LOG_ERROR_MSG(m, "%s: %s must be a finite number (got %g); the value is not changed", function,
+                          info->name, value[i]);
+            return FMU_ERROR;
+        }
+        if (vr[i] != VR_ballast_mass && (value[i] < info->min || value[i] > info->max)) {
+            LOG_ERROR_MSG(m, "%s: %s = %g is outside its range [%g, %g]; the value is not changed", function,
+                          info->name, value[i], info->min, info->max);
+            return FMU_ERROR;
+        }
+    }
+    FmuStatus status = FMU_OK;
+    for (size_t i = 0; i < n; i++) {
+        double x = value[i];
+        if (vr[i] == VR_ballast_mass && clamp_command(k->values[VR_tank_capacity], &x)) {
+            log_message(m, FMU_WARNING, LOG_WARNING,
+                        "%s: ballast_mass %g kg is outside [0, tank_capacity = %g kg]; clamped to %g kg", function,
+                        value[i], k->values[VR_tank_capacity], x);
+            status = FMU_WARNING;
+        }
+        int j = input_index(vr[i]);
+        if (j >= 0) {
+            /* A new value starts a new staircase step, or a new ramp. */
+            double rate = keep_rates ? k->rate[j] : 0.0;
+            if (x != input_at(m, j, k->time) || k->rate[j] != rate) k->input_changed = 1;
+            k->rate[j] = rate;
+            k->since[j] = k->time;
+        }
+        k->values[vr[i]] = x;
+    }
+    k->outputs_stale = 1;
+    return status;
+}
+
+FmuStatus model_set_input_rate(Model *m, const char *function, int input, double rate) {
+    (void)function;
+    Core *k = &m->core;
+    /* The ramp starts from the input's value set last, now. */
+    if (rate != k->rate[input]) k->input_changed = 1;
+    k->rate[input] = rate;
+    k->since[input] = k->time;
+    k->outputs_stale = 1;
+    return FMU_OK;
+}
+
+double model_input_rate(const Model *m, int input) { return m->core.rate[input]; }
+
+FmuStatus model_do_step(Model *m, const char *function, double t, double h) {
+    Core *k = &m->core;
+    double t_end = t + h;
+    if (!(t_end > k->time)) {
+        LOG_ERROR_MSG(m, "%s: h = %g is too small to advance time from %.17g s", function, h, k->time);
+        return FMU_ERROR;
+    }
+    if (k->stop_time_defined && t_end > k->stop_time + 1e-9 * fmax(1.0, fabs(k->stop_time))) {
+        LOG_ERROR_MSG(m, "%s: the step would end at %.17g s, after the stop time %.17g s", function, t_end,
+                      k->stop_time);
+        return FMU_ERROR;
+    }
+#ifdef GLIDER_BENCH_NULL_STEP
+    /* bench/run.py builds this variant to measure the importer's own cost: no physics at all. */
+    k->time = t_end;
+    return FMU_OK;
+#endif
+    /* A master that sets each ramp's value and slope again at every point (the harness, the C bench)
+     * has not changed the inputs: keep the integrator's last evaluation then. */
+    int same_rates = 1, inputs_constant = 1;
+    for (int j = 0; j < N_MODEL_INPUTS; j++) {
+        if (k->rate[j] != k->integrated_rate[j]) same_rates = 0;
+        if (k->rate[j] != 0.0) inputs_constant = 0;
+    }
+    if (k->input_changed && same_rates) {
+        int continuous = 1;
+        for (int j = 0; j < N_MODEL_INPUTS; j++) {
+            double now = k->values[INPUT_VRS[j]] + k->rate[j] * (k->time - k->since[j]);
+            double before = k->integrated_value[j] + k->integrated_rate[j] * (k->time - k->integrated_time[j]);
+            if (!(fabs(now - before) <= 4 * DBL_EPSILON * fmax(1.0, fabs(before)))) continuous = 0;
+        }
+        if (continuous) k->input_changed = 0;
+    }
+    for (int j = 0; j < N_MODEL_INPUTS; j++) {
+        k->integrated_value[j] = k->values[INPUT_VRS[j]];
+        k->integrated_rate[j] = k->rate[j];
+        k->integrated_time[j] = k->since[j];
+    }
+    double t_reached = k->time;
+    long max_steps = (long)k->values[VR_max_integrator_steps]; /* bounded, so that no call can hang */
+    OdeStatus result = ode_integrate(&k->solver, rhs, switching, m, &t_reached, k->state, t_end, max_steps,
+                                     !k->input_changed, inputs_constant);
+    k->input_changed = 0;
+    k->outputs_stale = 1;
+    if (result != ODE_OK) {
+        k->time = t_reached;
+        log_message(m, FMU_DISCARD, LOG_DISCARD, "%s: stopped at t = %.17g s: %s", function, t_reached,
+                    ode_status_message(result));
+        return FMU_DISCARD;
+    }
+    k->time = t_end;
+    log_message(m, FMU_OK, LOG_ALL, "%s: t = %.17g s, %ld steps (%ld rejected), %ld evaluations so far", function,
+                t_end, k->solver.steps, k->solver.rejected, k->solver.rhs_evals);
+    return FMU_OK;
+}
+
+/* ------------------------------------------------------------------ model exchange */
+
+FmuStatus model_set_time(Model *m, const char *function, double time) {
+    (void)function;
+    m->core.time = time;
+    m->core.outputs_stale = 1;
+    return FMU_OK;
+}
+
+FmuStatus model_set_states(Model *m, const char *function, const double x[]) {
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        if (!isfinite(x[i])) {
+            LOG_ERROR_MSG(m, "%s: state %s is not finite (got %g); the states are not changed", function,
+                          VARIABLES[STATE_VRS[i]].name, x[i]);
+            return FMU_ERROR;
+        }
+    }
+    memcpy(m->core.state, x, sizeof m->core.state);
+    m->core.outputs_stale = 1;
+    return FMU_OK;
+}
+
+void model_get_states(Model *m, int initializing, double x[]) {
+    if (initializing) initial_state(m);
+    memcpy(x, m->core.state, sizeof m->core.state);
+}
+
+FmuStatus model_get_derivatives(Model *m, const char *function, int initializing, double dx[]) {
+    if (initializing) initial_state(m);
+    glider_derivatives(&m->params, m->core.state, command_at(m, m->core.time), dx);
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        if (!isfinite(dx[i])) return not_finite(m, function, VARIABLES[DERIVATIVE_VRS[i]].name, dx[i]);
+    }
+    return FMU_OK;
+}
+
+/* ------------------------------------------------------------------ FMU state */
+
+size_t model_state_size(void) { return sizeof(Core); }
+
+void model_save_state(const Model *m, void *bytes) { memcpy(bytes, &m->core, sizeof(Core)); }
+
+void model_restore_state(Model *m, const void *bytes) {
+    memcpy(&m->core, bytes, sizeof(Core));
+    params_from_values(m);
+}
+
+const char *model_invalid_state(const void *bytes) {
+    Core core;
+    memcpy(&core, bytes, sizeof core);
+    const Core *k = &core;
+    if ((k->solver.dim != 0 && k->solver.dim != GLIDER_N_STATES) ||
+        (k->solver.method != ODE_DOPRI5 && k->solver.method != ODE_ROS34PW2))
+        return "its integrator is not this model's";
+    for (int i = 0; i < N_VARIABLES; i++)
+        if (!isfinite(k->values[i])) return "it holds a non-finite value";
+    for (int i = 0; i < GLIDER_N_STATES; i++)
+        if (!isfinite(k->state[i])) return "it holds a non-finite state";
+    if (!isfinite(k->time) || !isfinite(k->solver.h)) return "it holds a non-finite time";
+    for (int j = 0; j < N_MODEL_INPUTS; j++)
+        if (!isfinite(k->rate[j]) || !isfinite(k->since[j]) || !isfinite(k->integrated_value[j]) ||
+            !isfinite(k->integrated_rate[j]) || !isfinite(k->integrated_time[j]))
+            return "it holds a non-finite time";
+    const OdeSolver *s = &k->solver;
+    if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
+        return "its integrator memory is not finite";
+    for (int i = 0; i < ODE_N_SWITCHES; i++)
+        if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
+    if (!isfinite(s->w_h)) return "its integrator memory is not finite";
+    for (int i = 0; i < GLIDER_N_STATES; i++)
+        for (int j = 0; j < GLIDER_N_STATES; j++)
+            if (!isfinite(s->w_inverse[i][j])) return "its integrator memory is not finite";
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        if (!isfinite(s->fsal[i])) return "its integrator memory is not finite";
+        for (int j = 0; j < GLIDER_N_STATES; j++)
+            if (!isfinite(s->jacobian[i][j])) return "its integrator memory is not finite";
+    }
+    return NULL;
+}
