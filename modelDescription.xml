@@ -253,6 +253,39 @@
     <!-- 60 --> <ScalarVariable name="stiff_steps" valueReference="59" causality="output" variability="discrete" initial="calculated" description="of the integrator_steps, those taken by the Rosenbrock-W method on stiff stretches (co-simulation)">
       <Real unit="1"/>
     </ScalarVariable>
+    <!-- 61 --> <ScalarVariable name="battery_position" valueReference="60" causality="input" variability="continuous" description="commanded offset of the pitch battery along e1 from battery_x, forward positive; the battery follows it at battery_speed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 62 --> <ScalarVariable name="battery_mass" valueReference="61" causality="parameter" variability="fixed" description="mass of the pitch battery, part of m_h and of the hull's centre of mass and inertia at offset 0 (not in the paper: 0 reproduces it)">
+      <Real unit="kg" min="0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 63 --> <ScalarVariable name="battery_x" valueReference="62" causality="parameter" variability="fixed" description="x of the battery's centre of mass from the CB at offset 0, forward positive">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 64 --> <ScalarVariable name="battery_z" valueReference="63" causality="parameter" variability="fixed" description="z of the battery's centre of mass from the CB, down positive">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 65 --> <ScalarVariable name="battery_speed" valueReference="64" causality="parameter" variability="fixed" description="largest speed at which the battery moves along e1">
+      <Real unit="m/s" min="0" start="0.005"/>
+    </ScalarVariable>
+    <!-- 66 --> <ScalarVariable name="battery_time_constant" valueReference="65" causality="parameter" variability="fixed" description="time constant with which the battery approaches a nearby command (below the speed limit)">
+      <Real unit="s" min="0" start="1.0"/>
+    </ScalarVariable>
+    <!-- 67 --> <ScalarVariable name="surface_z" valueReference="66" causality="parameter" variability="fixed" description="depth z of the sea surface (negative: above the origin); the default -1e9 m puts it out of reach, which is the paper's model with a constant displaced volume">
+      <Real unit="m" start="-1000000000.0"/>
+    </ScalarVariable>
+    <!-- 68 --> <ScalarVariable name="hull_height" valueReference="67" causality="parameter" variability="fixed" description="vertical extent of the hull about the CB over which the displaced volume shrinks to zero at the surface (smooth law, see the README)">
+      <Real unit="m" min="0" start="0.2"/>
+    </ScalarVariable>
+    <!-- 69 --> <ScalarVariable name="battery_offset" valueReference="68" causality="output" variability="continuous" initial="calculated" description="actual offset of the battery along e1 from battery_x (a continuous state)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 70 --> <ScalarVariable name="battery_rate" valueReference="69" causality="output" variability="continuous" initial="calculated" description="battery velocity along e1 relative to the hull">
+      <Real unit="m/s" derivative="69"/>
+    </ScalarVariable>
+    <!-- 71 --> <ScalarVariable name="displaced_volume" valueReference="70" causality="output" variability="continuous" initial="calculated" description="volume of the hull under water: v away from the surface">
+      <Real unit="m3"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -281,6 +314,9 @@
       <Unknown index="58"/>
       <Unknown index="59"/>
       <Unknown index="60"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
     </Outputs>
     <Derivatives>
       <Unknown index="49"/>
@@ -290,6 +326,7 @@
       <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="40"/>
+      <Unknown index="70"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="30"/>
@@ -322,6 +359,9 @@
       <Unknown index="58"/>
       <Unknown index="59"/>
       <Unknown index="60"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
     </InitialUnknowns>
   </ModelStructure>
 

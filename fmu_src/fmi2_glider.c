@@ -35,6 +35,8 @@ typedef struct {
     double experiment_tolerance;     /* from fmi2SetupExperiment, 0 if not given */
     double command_rate;             /* d(ballast_mass)/dt from fmi2SetRealInputDerivatives */
     double command_time;             /* when ballast_mass was set: the ramp starts there */
+    double battery_command_rate;     /* d(battery_position)/dt, likewise */
+    double battery_command_time;     /* when battery_position was set */
     int stop_time_defined;
     int outputs_stale;               /* values[] of outputs need recomputing */
     int input_changed;               /* the command function changed since the last doStep */
@@ -111,6 +113,13 @@ static void params_from_values(Instance *inst) {
     p->added_mass_U = v[VR_added_mass_U];
     p->added_mass_W = v[VR_added_mass_W];
     p->added_inertia_Q = v[VR_added_inertia_Q];
+    p->battery_mass = v[VR_battery_mass];
+    p->battery_x = v[VR_battery_x];
+    p->battery_z = v[VR_battery_z];
+    p->battery_speed = v[VR_battery_speed];
+    p->battery_time_constant = v[VR_battery_time_constant];
+    p->surface_z = v[VR_surface_z];
+    p->hull_height = v[VR_hull_height];
     glider_derive(p);
 }
 
@@ -128,6 +137,14 @@ static double command_at(const Instance *inst, double t) {
     return command;
 }
 
+/* Both commands at time t. */
+static GliderInputs inputs_at(const Instance *inst, double t) {
+    const Core *k = &inst->core;
+    GliderInputs in = {command_at(inst, t),
+                       k->values[VR_battery_position] + k->battery_command_rate * (t - k->battery_command_time)};
+    return in;
+}
+
 static void compute_outputs(Instance *inst) {
     Core *k = &inst->core;
     GliderPoint pt;
@@ -135,10 +152,10 @@ static void compute_outputs(Instance *inst) {
     double ds[GLIDER_N_STATES];
     double *v = k->values;
     const double *s = k->state;
-    double command = command_at(inst, k->time);
-    glider_evaluate(&inst->params, s, command, &pt);
+    GliderInputs in = inputs_at(inst, k->time);
+    glider_evaluate(&inst->params, s, &in, &pt);
     glider_invariants(&inst->params, s, &pt, &inv);
-    glider_derivatives(&inst->params, s, command, ds);
+    glider_derivatives(&inst->params, s, &in, ds);
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         v[STATE_VRS[i]] = s[i];
         v[DERIVATIVE_VRS[i]] = ds[i];
@@ -151,7 +168,8 @@ static void compute_outputs(Instance *inst) {
     v[VR_x_CB_tank] = pt.x_CB_tank;
     v[VR_x_CB_CM] = pt.x_CB_CM;
     v[VR_z_CB_CM] = pt.z_CB_CM;
-    v[VR_net_buoyancy] = (inst->params.rho * inst->params.v - pt.M) * inst->params.g;
+    v[VR_net_buoyancy] = (inst->params.rho * inst->params.v * pt.displaced_fraction - pt.M) * inst->params.g;
+    v[VR_displaced_volume] = inst->params.v * pt.displaced_fraction;
     v[VR_momentum_x] = inv.momentum_x;
     v[VR_momentum_z] = inv.momentum_z;
     v[VR_angular_momentum] = inv.angular_momentum;
@@ -162,20 +180,22 @@ static void compute_outputs(Instance *inst) {
     k->outputs_stale = 0;
 }
 
-/* The initial state: the tank holds the commanded mass, velocities from U0, W0, Q0. */
+/* The initial state: the tank holds the commanded mass, the battery sits at its commanded offset,
+ * velocities from U0, W0, Q0. */
 static void initial_state(Instance *inst) {
     const double *v = inst->core.values;
     params_from_values(inst);
-    double command = v[VR_ballast_mass];
-    clamp_command(inst->params.tank_capacity, &command);
+    GliderInputs in = {v[VR_ballast_mass], v[VR_battery_position]};
+    clamp_command(inst->params.tank_capacity, &in.ballast_mass);
     glider_state_from_velocities(&inst->params, v[VR_x0], v[VR_z0], v[VR_theta0], v[VR_U0], v[VR_W0],
-                                 v[VR_Q0], command, command, inst->core.state);
+                                 v[VR_Q0], in.ballast_mass, in.battery_position, &in, inst->core.state);
     inst->core.outputs_stale = 1;
 }
 
 static void rhs(void *context, double t, const double *y, double *dydt) {
     const Instance *inst = (const Instance *)context;
-    glider_derivatives(&inst->params, y, command_at(inst, t), dydt);
+    GliderInputs in = inputs_at(inst, t);
+    glider_derivatives(&inst->params, y, &in, dydt);
 }
 
 static void reset_instance(Instance *inst) {
@@ -240,6 +260,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     Core *k = &inst->core;
     k->time = startTime;
     k->command_time = startTime;
+    k->battery_command_time = startTime;
     k->stop_time_defined = stopTimeDefined ? 1 : 0;
     k->stop_time = stopTime;
     k->experiment_tolerance = toleranceDefined ? tolerance : 0.0;
@@ -271,7 +292,11 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         status = fmi2Warning;
     }
     double rtol = k->experiment_tolerance > 0.0 ? k->experiment_tolerance : k->values[VR_tolerance];
-    ode_init(&k->solver, rtol, rtol);
+    /* The integrator's error norm is the RMS over all GLIDER_N_STATES states; the battery offset is
+     * one more, exactly zero-error while the battery rests. Scaled so, the tolerance keeps meaning
+     * the RMS over the seven states of the paper's model, and the paper's flights do not change. */
+    double rms_share = sqrt((double)(GLIDER_N_STATES - 1) / GLIDER_N_STATES);
+    ode_init(&k->solver, rtol * rms_share, rtol * rms_share);
     initial_state(inst);
     k->mode = inst->host.type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
     log_message(inst, fmi2OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
@@ -365,6 +390,11 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
             if (x != command_at(inst, k->time) || k->command_rate != 0.0) k->input_changed = 1;
             k->command_rate = 0.0;
             k->command_time = k->time;
+        }
+        if (vr[i] == VR_battery_position) {
+            if (x != inputs_at(inst, k->time).battery_position || k->battery_command_rate != 0.0) k->input_changed = 1;
+            k->battery_command_rate = 0.0;
+            k->battery_command_time = k->time;
         }
         k->values[vr[i]] = x;
     }
@@ -511,7 +541,9 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
         if (!isfinite(k->values[i])) return "it holds a non-finite value";
     for (int i = 0; i < GLIDER_N_STATES; i++)
         if (!isfinite(k->state[i])) return "it holds a non-finite state";
-    if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate)) return "it holds a non-finite time";
+    if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate) ||
+        !isfinite(k->battery_command_rate) || !isfinite(k->battery_command_time))
+        return "it holds a non-finite time";
     const OdeSolver *s = &k->solver;
     if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
         return "its integrator memory is not finite";
@@ -590,7 +622,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     NOT_NULL("fmi2SetRealInputDerivatives", order, nvr)
     NOT_NULL("fmi2SetRealInputDerivatives", value, nvr)
     for (size_t i = 0; i < nvr; i++) {
-        if (vr[i] != VR_ballast_mass) {
+        if (vr[i] != VR_ballast_mass && vr[i] != VR_battery_position) {
             LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: value reference %u is not a real input", (unsigned)vr[i]);
             return fmi2Error;
         }
@@ -600,15 +632,19 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
             return fmi2Error;
         }
         if (!isfinite(value[i])) {
-            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: the derivative of ballast_mass must be finite (got %g)",
-                          value[i]);
+            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: the derivative of %s must be finite (got %g)",
+                          VARIABLES[vr[i]].name, value[i]);
             return fmi2Error;
         }
     }
+    Core *k = &inst->core;
     for (size_t i = 0; i < nvr; i++) {
-        if (value[i] != inst->core.command_rate) inst->core.input_changed = 1;
-        inst->core.command_rate = value[i];
-        inst->core.command_time = inst->core.time;
+        /* Either input's ramp starts from its value set last, now. */
+        double *rate = vr[i] == VR_ballast_mass ? &k->command_rate : &k->battery_command_rate;
+        double *since = vr[i] == VR_ballast_mass ? &k->command_time : &k->battery_command_time;
+        if (value[i] != *rate) k->input_changed = 1;
+        *rate = value[i];
+        *since = k->time;
     }
     inst->core.outputs_stale = 1;
     return fmi2OK;
@@ -647,7 +683,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
     OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps,
-                                     !k->input_changed, k->command_rate == 0.0);
+                                     !k->input_changed, k->command_rate == 0.0 && k->battery_command_rate == 0.0);
     k->input_changed = 0;
     k->outputs_stale = 1;
     if (result != ODE_OK) {

@@ -17,6 +17,8 @@ static void sin_cos(double angle, double *s, double *c) {
 void glider_derive(GliderParams *p) {
     p->tank_x_per_kg = (p->x_CB_tank_full - p->x_CB_tank_empty) / p->tank_capacity;
     p->inv_pump_time_constant = 1.0 / p->pump_time_constant;
+    p->inv_battery_time_constant = 1.0 / p->battery_time_constant;
+    p->inv_hull_height = 1.0 / p->hull_height;
 }
 
 double glider_tank_x(const GliderParams *p, double tank_mass) {
@@ -30,25 +32,47 @@ double glider_pump_flow(const GliderParams *p, double tank_mass, double command)
     return flow;
 }
 
-/* Mass properties, eq. (3.1) and (3.3), and the tank's rates. */
-static void mass_properties(const GliderParams *p, double tank_mass, double command, GliderPoint *o) {
+double glider_battery_rate(const GliderParams *p, double offset, double command) {
+    double rate = (command - offset) * p->inv_battery_time_constant;
+    if (rate > p->battery_speed) return p->battery_speed;
+    if (rate < -p->battery_speed) return -p->battery_speed;
+    return rate;
+}
+
+/* Quintic smoothstep in xi = (z - surface_z) / hull_height + 1/2, the immersed share of the
+ * hull's height: 0 with the hull out of the water, 1 under it, twice differentiable. */
+double glider_displaced_fraction(const GliderParams *p, double z) {
+    double xi = (z - p->surface_z) * p->inv_hull_height + 0.5;
+    if (xi >= 1.0) return 1.0;
+    if (xi <= 0.0) return 0.0;
+    return xi * xi * xi * (10.0 + xi * (-15.0 + 6.0 * xi));
+}
+
+/* Mass properties, eq. (3.1) and (3.3), and the rates of the tank and the battery. m_h and the
+ * hull's CM and inertia include the battery at offset 0, so the offset b moves m_b b along e1
+ * and adds m_b ((x_b + b)^2 - x_b^2) to the inertia about the CB. */
+static void mass_properties(const GliderParams *p, double tank_mass, double b, const GliderInputs *in,
+                            GliderPoint *o) {
     double x_t = glider_tank_x(p, tank_mass);
     double z_t = p->z_CB_tank;
     o->M = p->m_h + tank_mass;
     double inv_M = 1.0 / o->M;
     o->x_CB_tank = x_t;
-    o->x_CB_CM = (p->m_h * p->x_CB_h + tank_mass * x_t) * inv_M;
+    o->x_CB_CM = (p->m_h * p->x_CB_h + tank_mass * x_t + p->battery_mass * b) * inv_M;
     o->z_CB_CM = (p->m_h * p->z_CB_h + tank_mass * z_t) * inv_M;
     o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t)
-         + p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h);
-    o->tank_mass_rate = glider_pump_flow(p, tank_mass, command);
+         + p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h)
+         + p->battery_mass * b * (2.0 * p->battery_x + b);
+    o->tank_mass_rate = glider_pump_flow(p, tank_mass, in->ballast_mass);
     o->x_CB_tank_rate = p->tank_x_per_kg * o->tank_mass_rate;
+    o->battery_rate = glider_battery_rate(p, b, in->battery_position);
 }
 
 /*
- * w = (U, W, Q) from P = A w + b xdot_t, with A the upper 3x3 block of the
+ * w = (U, W, Q) from P = A w + b xdot_t + c bdot, with A the upper 3x3 block of the
  * mass matrix of eq. (3.3)_4 (plus the added mass of the water on the
- * diagonal, zero in the paper) and b = (m_t, 0, m_t z_t) its tank column.
+ * diagonal, zero in the paper), b = (m_t, 0, m_t z_t) its tank column and
+ * c = (m_b, 0, m_b z_b) the battery's, the same kind of prescribed internal motion.
  * Rows 1-2 give U and W in terms of Q; row 3 then has a pivot that is the
  * inertia about the glider's own CM when there is no added mass, so positive.
  */
@@ -56,9 +80,10 @@ static void velocities_from_momenta(const GliderParams *p, const double *s, Glid
     double m_t = s[STATE_TANK_MASS];
     double M = o->M, xc = o->x_CB_CM, zc = o->z_CB_CM;
     double m_U = M + p->added_mass_U, m_W = M + p->added_mass_W;
-    double p1 = s[STATE_P_U] - m_t * o->x_CB_tank_rate;
+    double m_b = p->battery_mass;
+    double p1 = s[STATE_P_U] - m_t * o->x_CB_tank_rate - m_b * o->battery_rate;
     double p2 = s[STATE_P_W];
-    double p3 = s[STATE_H_Q] - m_t * p->z_CB_tank * o->x_CB_tank_rate;
+    double p3 = s[STATE_H_Q] - m_t * p->z_CB_tank * o->x_CB_tank_rate - m_b * p->battery_z * o->battery_rate;
     double Mz = M * zc, Mx = M * xc;
     double inv_U = 1.0 / m_U, inv_W = 1.0 / m_W;
     double pivot = o->I + p->added_inertia_Q - Mz * Mz * inv_U - Mx * Mx * inv_W;
@@ -69,7 +94,8 @@ static void velocities_from_momenta(const GliderParams *p, const double *s, Glid
 
 /* External generalized forces Q*, eq. (3.4), in the body frame about the CB. */
 static void external_forces(const GliderParams *p, GliderPoint *o) {
-    double net_weight = (o->M - p->rho * p->v) * p->g;  /* weight minus buoyancy, along inertial z */
+    /* weight minus buoyancy, along inertial z; buoyancy at the CB, of the volume under water */
+    double net_weight = (o->M - p->rho * p->v * o->displaced_fraction) * p->g;
     double U = o->U, W = o->W, V = o->speed, a = o->alpha;
     /* Weight at the CM, buoyancy at the CB; inertial z is (-sin, cos) in the body frame. */
     double fu = -net_weight * o->sin_theta;
@@ -88,8 +114,9 @@ static void external_forces(const GliderParams *p, GliderPoint *o) {
     o->moment_Q = mq;
 }
 
-void glider_evaluate(const GliderParams *p, const double *s, double command, GliderPoint *o) {
-    mass_properties(p, s[STATE_TANK_MASS], command, o);
+void glider_evaluate(const GliderParams *p, const double *s, const GliderInputs *in, GliderPoint *o) {
+    mass_properties(p, s[STATE_TANK_MASS], s[STATE_BATTERY], in, o);
+    o->displaced_fraction = glider_displaced_fraction(p, s[STATE_Z]);
     velocities_from_momenta(p, s, o);
     o->speed = sqrt(o->U * o->U + o->W * o->W);
     o->alpha = (o->speed > 0.0) ? atan2(o->W, o->U) : 0.0;  /* at rest: no flow, no angle */
@@ -97,9 +124,9 @@ void glider_evaluate(const GliderParams *p, const double *s, double command, Gli
     external_forces(p, o);
 }
 
-void glider_derivatives(const GliderParams *p, const double *s, double command, double *ds) {
+void glider_derivatives(const GliderParams *p, const double *s, const GliderInputs *in, double *ds) {
     GliderPoint o;
-    glider_evaluate(p, s, command, &o);
+    glider_evaluate(p, s, in, &o);
     double pu = s[STATE_P_U], pw = s[STATE_P_W];
     /* Kinematics, inverse of eq. (3.2). */
     ds[STATE_X] = o.cos_theta * o.U + o.sin_theta * o.W;
@@ -110,22 +137,25 @@ void glider_derivatives(const GliderParams *p, const double *s, double command, 
     ds[STATE_P_W] = o.force_W + o.Q * pu;
     ds[STATE_H_Q] = o.moment_Q + o.U * pw - o.W * pu;
     ds[STATE_TANK_MASS] = o.tank_mass_rate;
+    ds[STATE_BATTERY] = o.battery_rate;
 }
 
 void glider_state_from_velocities(const GliderParams *p, double x, double z, double theta,
-                                  double U, double W, double Q, double tank_mass, double command,
-                                  double *s) {
+                                  double U, double W, double Q, double tank_mass, double battery_offset,
+                                  const GliderInputs *in, double *s) {
     GliderPoint o;
-    mass_properties(p, tank_mass, command, &o);
+    mass_properties(p, tank_mass, battery_offset, in, &o);
     double xdot_t = o.x_CB_tank_rate;
+    double m_b = p->battery_mass, bdot = o.battery_rate;
     s[STATE_X] = x;
     s[STATE_Z] = z;
     s[STATE_THETA] = theta;
-    s[STATE_P_U] = (o.M + p->added_mass_U) * U + o.M * o.z_CB_CM * Q + tank_mass * xdot_t;
+    s[STATE_P_U] = (o.M + p->added_mass_U) * U + o.M * o.z_CB_CM * Q + tank_mass * xdot_t + m_b * bdot;
     s[STATE_P_W] = (o.M + p->added_mass_W) * W - o.M * o.x_CB_CM * Q;
     s[STATE_H_Q] = o.M * o.z_CB_CM * U - o.M * o.x_CB_CM * W + (o.I + p->added_inertia_Q) * Q
-                 + tank_mass * p->z_CB_tank * xdot_t;
+                 + tank_mass * p->z_CB_tank * xdot_t + m_b * p->battery_z * bdot;
     s[STATE_TANK_MASS] = tank_mass;
+    s[STATE_BATTERY] = battery_offset;
 }
 
 void glider_invariants(const GliderParams *p, const double *s, const GliderPoint *o, GliderInvariants *out) {
@@ -137,21 +167,26 @@ void glider_invariants(const GliderParams *p, const double *s, const GliderPoint
     out->momentum_z = -st * pu + ct * pw;
     /* L_O = h_CB + (r_CB x p)_y, and (a x b)_y = a_z b_x - a_x b_z. */
     out->angular_momentum = s[STATE_H_Q] + z * out->momentum_x - x * out->momentum_z;
-    /* T = w^T M w / 2 with w = (U, W, Q, xdot_t) and M of eq. (3.3)_4. */
-    double U = o->U, W = o->W, Q = o->Q, xt = o->x_CB_tank_rate;
+    /* T = w^T M w / 2 with w = (U, W, Q, xdot_t, bdot) and M of eq. (3.3)_4 with the battery. */
+    double U = o->U, W = o->W, Q = o->Q, xt = o->x_CB_tank_rate, bt = o->battery_rate, m_b = p->battery_mass;
     double T = 0.5 * ((o->M + p->added_mass_U) * U * U + (o->M + p->added_mass_W) * W * W
-                      + (o->I + p->added_inertia_Q) * Q * Q + m_t * xt * xt)
+                      + (o->I + p->added_inertia_Q) * Q * Q + m_t * xt * xt + m_b * bt * bt)
              + o->M * o->z_CB_CM * U * Q - o->M * o->x_CB_CM * W * Q
-             + m_t * U * xt + m_t * p->z_CB_tank * Q * xt;
+             + m_t * U * xt + m_t * p->z_CB_tank * Q * xt + m_b * U * bt + m_b * p->battery_z * Q * bt;
     double z_cm = z - o->x_CB_CM * st + o->z_CB_CM * ct;  /* inertial depth of the CM */
-    out->mechanical_energy = T - o->M * p->g * z_cm + p->rho * p->v * p->g * z;
+    /* Buoyancy's potential rho v g (z - h D(xi)), whose z-derivative is rho v g f(xi): D = 0 under water. */
+    double xi = (z - p->surface_z) * p->inv_hull_height + 0.5, D = 0.0;
+    if (xi <= 0.0) D = xi - 0.5;
+    else if (xi < 1.0) D = xi - 0.5 - xi * xi * xi * xi * (2.5 + xi * (-3.0 + xi));
+    out->mechanical_energy = T - o->M * p->g * z_cm + p->rho * p->v * p->g * (z - p->hull_height * D);
 }
 
 const char *glider_check_params(const GliderParams *p) {
     const double all[] = {p->m_h, p->x_CB_h, p->z_CB_h, p->I_CM_h, p->z_CB_tank, p->x_CB_tank_empty,
                           p->x_CB_tank_full, p->tank_capacity, p->pump_rate, p->pump_time_constant,
                           p->g, p->v, p->rho, p->K_D0, p->K_D, p->K_alpha, p->K_M, p->K_Q,
-                          p->added_mass_U, p->added_mass_W, p->added_inertia_Q};
+                          p->added_mass_U, p->added_mass_W, p->added_inertia_Q, p->battery_mass, p->battery_x,
+                          p->battery_z, p->battery_speed, p->battery_time_constant, p->surface_z, p->hull_height};
     for (unsigned i = 0; i < sizeof all / sizeof all[0]; i++)
         if (!isfinite(all[i])) return "every parameter must be a finite number";
     if (!(p->m_h > 0.0)) return "the hull mass m_h must be positive";
@@ -164,5 +199,10 @@ const char *glider_check_params(const GliderParams *p) {
     if (!(p->pump_time_constant > 0.0)) return "pump_time_constant must be positive";
     if (!(p->added_mass_U >= 0.0 && p->added_mass_W >= 0.0 && p->added_inertia_Q >= 0.0))
         return "added masses and added inertia must not be negative";
+    if (!(p->battery_mass >= 0.0 && p->battery_mass < p->m_h))
+        return "battery_mass must be at least 0 and less than m_h (the hull's mass includes it)";
+    if (!(p->battery_speed > 0.0)) return "battery_speed must be positive";
+    if (!(p->battery_time_constant > 0.0)) return "battery_time_constant must be positive";
+    if (!(p->hull_height > 0.0)) return "hull_height must be positive";
     return 0;
 }

@@ -21,6 +21,7 @@ enum GliderState {
     STATE_P_W,        /* body momentum along e3 (dT/dW), kg m/s */
     STATE_H_Q,        /* angular momentum about the CB (dT/dQ), kg m^2/s */
     STATE_TANK_MASS,  /* water in the tank, kg */
+    STATE_BATTERY,    /* battery offset along e1 from battery_x, m */
     GLIDER_N_STATES
 };
 
@@ -31,14 +32,23 @@ typedef struct {
     double g, v, rho;                                   /* environment */
     double K_D0, K_D, K_alpha, K_M, K_Q;                /* hydrodynamics */
     double added_mass_U, added_mass_W, added_inertia_Q; /* not in the paper: 0 by default */
+    /* pitch battery (not in the paper: battery_mass 0 by default); part of m_h at offset 0 */
+    double battery_mass, battery_x, battery_z, battery_speed, battery_time_constant;
+    double surface_z, hull_height;                      /* sea surface (not in the paper) */
     /* derived by glider_derive(), so that the right-hand side does not divide by constants */
-    double tank_x_per_kg, inv_pump_time_constant;
+    double tank_x_per_kg, inv_pump_time_constant, inv_battery_time_constant, inv_hull_height;
 } GliderParams;
 
 /* Fill the derived fields of p; call after setting the parameters. */
 void glider_derive(GliderParams *p);
 
-/* Everything that follows from one state and one ballast command. */
+/* The commands: the two inputs. */
+typedef struct {
+    double ballast_mass;      /* kg of water commanded in the tank */
+    double battery_position;  /* m: commanded battery offset along e1 */
+} GliderInputs;
+
+/* Everything that follows from one state and the commands. */
 typedef struct {
     double M;                   /* total mass, eq. (3.1) */
     double x_CB_tank;           /* tank water CM along e1 */
@@ -46,6 +56,8 @@ typedef struct {
     double I;                   /* pitch inertia about the CB, eq. (3.3)_2 */
     double tank_mass_rate;      /* pump flow, kg/s */
     double x_CB_tank_rate;      /* 4th quasi-velocity, d(x_CB_tank)/dt */
+    double battery_rate;        /* battery velocity along e1, d(offset)/dt */
+    double displaced_fraction;  /* of the volume v under water: 1 away from the surface */
     double U, W, Q;             /* quasi-velocities */
     double speed, alpha;        /* eq. (3.5) */
     double sin_theta, cos_theta;
@@ -58,15 +70,21 @@ double glider_tank_x(const GliderParams *p, double tank_mass);
 /* Pump law: first-order approach to the command, limited to +-pump_rate. */
 double glider_pump_flow(const GliderParams *p, double tank_mass, double command);
 
-void glider_evaluate(const GliderParams *p, const double *state, double command, GliderPoint *out);
+/* Battery law, like the pump's: first-order approach, limited to +-battery_speed. */
+double glider_battery_rate(const GliderParams *p, double offset, double command);
 
-/* dstate/dt; the signature fits the integrator's right-hand side. */
-void glider_derivatives(const GliderParams *p, const double *state, double command, double *dstate);
+/* Fraction of the volume under water with the CB at depth z (smooth law, see the README). */
+double glider_displaced_fraction(const GliderParams *p, double z);
 
-/* Initial state from velocities: P = M w with the tank moving at the pump flow. */
+void glider_evaluate(const GliderParams *p, const double *state, const GliderInputs *in, GliderPoint *out);
+
+/* dstate/dt. */
+void glider_derivatives(const GliderParams *p, const double *state, const GliderInputs *in, double *dstate);
+
+/* Initial state from velocities: P = M w with the tank and the battery moving at their rates. */
 void glider_state_from_velocities(const GliderParams *p, double x, double z, double theta,
-                                  double U, double W, double Q, double tank_mass, double command,
-                                  double *state);
+                                  double U, double W, double Q, double tank_mass, double battery_offset,
+                                  const GliderInputs *in, double *state);
 
 /* Invariants in the inertial frame (for tests and users' checks). */
 typedef struct {

@@ -55,7 +55,8 @@ def unzipped(fmu=DEFAULT_FMU):
     return _unzipped(str(fmu), Path(fmu).stat().st_mtime_ns)
 
 
-def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, stop_when=None):
+def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, stop_when=None,
+        battery=None):
     """Fly from start_time to stop_time with communication step `step`.
 
     schedule(t, outputs) -> ballast command in kg, where outputs is a dict of the
@@ -64,7 +65,10 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
     fmi2SetRealInputDerivatives, so that the FMU follows ramps exactly instead of
     a staircase of communication steps.
     stop_when(t, outputs) -> bool ends the flight early (a mission that is done).
-    Returns a numpy structured array with time, ballast_mass and every output.
+    battery(t, outputs) -> battery_position command in m, the second input, flown like the
+    schedule (with its rate(t) if it has one); None leaves the input at its parameter value.
+    Returns a numpy structured array with time, ballast_mass (and battery_position when
+    battery is given) and every output.
     """
     if not (stop_time > start_time):
         raise ValueError(f"stop time {stop_time} must be after the start time {start_time}")
@@ -85,7 +89,9 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
     slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped(fmu),
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
     rate = getattr(schedule, "rate", None)
-    rows = np.zeros(n_steps + 1, dtype=[("time", float), ("ballast_mass", float)] + [(n, float) for n in outputs])
+    battery_rate = getattr(battery, "rate", None)
+    inputs = [("time", float), ("ballast_mass", float)] + ([("battery_position", float)] if battery else [])
+    rows = np.zeros(n_steps + 1, dtype=inputs + [(n, float) for n in outputs])
     messages = []
     callbacks = _callbacks(messages)
     try:
@@ -98,18 +104,25 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
         current = dict(zip(outputs, slave.getReal(out_vrs)))
         command = float(schedule(start_time, current))
         slave.setReal([vrs["ballast_mass"]], [command])
+        if battery:
+            slave.setReal([vrs["battery_position"]], [float(battery(start_time, current))])
         slave.exitInitializationMode()
         for i in range(n_steps + 1):
             t = start_time + i * step
             current = dict(zip(outputs, slave.getReal(out_vrs)))
             command = float(schedule(t, current))  # held from t to t + step
-            rows[i] = (t, command, *current.values())
+            held = [float(battery(t, current))] if battery else []
+            rows[i] = (t, command, *held, *current.values())
             if i == n_steps or (stop_when is not None and stop_when(t, current)):
                 rows = rows[:i + 1]
                 break
             slave.setReal([vrs["ballast_mass"]], [command])
             if rate is not None:
                 slave.setRealInputDerivatives([vrs["ballast_mass"]], [1], [float(rate(t))])
+            if battery:
+                slave.setReal([vrs["battery_position"]], held)
+                if battery_rate is not None:
+                    slave.setRealInputDerivatives([vrs["battery_position"]], [1], [float(battery_rate(t))])
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         slave.terminate()
     except Exception as error:  # fmpy raises plain Exceptions for fmi2Error

@@ -39,7 +39,9 @@ class SteadyGlide:
 def mass_properties(p, ballast_mass):
     x_tank = p["x_CB_tank_empty"] + (p["x_CB_tank_full"] - p["x_CB_tank_empty"]) * ballast_mass / p["tank_capacity"]
     M = p["m_h"] + ballast_mass
-    x_cm = (p["m_h"] * p["x_CB_h"] + ballast_mass * x_tank) / M
+    # The battery is part of m_h at offset 0: an offset b (the battery_position input, held) moves m_b b.
+    battery_moment = p.get("battery_mass", 0.0) * p.get("battery_position", 0.0)
+    x_cm = (p["m_h"] * p["x_CB_h"] + ballast_mass * x_tank + battery_moment) / M
     z_cm = (p["m_h"] * p["z_CB_h"] + ballast_mass * p["z_CB_tank"]) / M
     return M, x_cm, z_cm
 
