@@ -286,6 +286,9 @@
     <!-- 71 --> <ScalarVariable name="displaced_volume" valueReference="70" causality="output" variability="continuous" initial="calculated" description="volume of the hull under water: v away from the surface">
       <Real unit="m3"/>
     </ScalarVariable>
+    <!-- 72 --> <ScalarVariable name="density_offset" valueReference="71" causality="input" variability="continuous" description="in-situ density of the water around the glider minus rho (a stratified sea, a compressible hull as an equivalent density); 0 is the paper's uniform water">
+      <Real unit="kg/m3" start="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

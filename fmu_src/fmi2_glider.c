@@ -25,6 +25,10 @@ typedef char model_description_has_the_physics_states[(N_MODEL_STATES == GLIDER_
 static const fmi2ValueReference STATE_VRS[GLIDER_N_STATES] = MODEL_STATE_VRS;
 static const fmi2ValueReference DERIVATIVE_VRS[GLIDER_N_STATES] = MODEL_DERIVATIVE_VRS;
 
+/* The inputs after ballast_mass, each a value plus a ramp from fmi2SetRealInputDerivatives. */
+enum { EXTRA_BATTERY, EXTRA_DENSITY, N_EXTRA_INPUTS };
+static const fmi2ValueReference EXTRA_VRS[N_EXTRA_INPUTS] = {VR_battery_position, VR_density_offset};
+
 /* Everything that fmi2GetFMUstate saves: the simulation, and nothing of the host's. */
 typedef struct {
     double values[N_VARIABLES];      /* every variable, indexed by value reference */
@@ -35,8 +39,8 @@ typedef struct {
     double experiment_tolerance;     /* from fmi2SetupExperiment, 0 if not given */
     double command_rate;             /* d(ballast_mass)/dt from fmi2SetRealInputDerivatives */
     double command_time;             /* when ballast_mass was set: the ramp starts there */
-    double battery_command_rate;     /* d(battery_position)/dt, likewise */
-    double battery_command_time;     /* when battery_position was set */
+    double extra_rate[N_EXTRA_INPUTS];  /* d/dt of battery_position and density_offset, likewise */
+    double extra_time[N_EXTRA_INPUTS];  /* when each was set */
     int stop_time_defined;
     int outputs_stale;               /* values[] of outputs need recomputing */
     int input_changed;               /* the command function changed since the last doStep */
@@ -137,12 +141,22 @@ static double command_at(const Instance *inst, double t) {
     return command;
 }
 
-/* Both commands at time t. */
-static GliderInputs inputs_at(const Instance *inst, double t) {
+static double extra_at(const Instance *inst, int j, double t) {
     const Core *k = &inst->core;
-    GliderInputs in = {command_at(inst, t),
-                       k->values[VR_battery_position] + k->battery_command_rate * (t - k->battery_command_time)};
+    return k->values[EXTRA_VRS[j]] + k->extra_rate[j] * (t - k->extra_time[j]);
+}
+
+/* Every input at time t. */
+static GliderInputs inputs_at(const Instance *inst, double t) {
+    GliderInputs in = {command_at(inst, t), extra_at(inst, EXTRA_BATTERY, t), extra_at(inst, EXTRA_DENSITY, t)};
     return in;
+}
+
+/* -1, or which of the inputs after ballast_mass vr is. */
+static int extra_input(fmi2ValueReference vr) {
+    for (int j = 0; j < N_EXTRA_INPUTS; j++)
+        if (vr == EXTRA_VRS[j]) return j;
+    return -1;
 }
 
 static void compute_outputs(Instance *inst) {
@@ -168,7 +182,7 @@ static void compute_outputs(Instance *inst) {
     v[VR_x_CB_tank] = pt.x_CB_tank;
     v[VR_x_CB_CM] = pt.x_CB_CM;
     v[VR_z_CB_CM] = pt.z_CB_CM;
-    v[VR_net_buoyancy] = (inst->params.rho * inst->params.v * pt.displaced_fraction - pt.M) * inst->params.g;
+    v[VR_net_buoyancy] = (pt.density * inst->params.v * pt.displaced_fraction - pt.M) * inst->params.g;
     v[VR_displaced_volume] = inst->params.v * pt.displaced_fraction;
     v[VR_momentum_x] = inv.momentum_x;
     v[VR_momentum_z] = inv.momentum_z;
@@ -185,7 +199,7 @@ static void compute_outputs(Instance *inst) {
 static void initial_state(Instance *inst) {
     const double *v = inst->core.values;
     params_from_values(inst);
-    GliderInputs in = {v[VR_ballast_mass], v[VR_battery_position]};
+    GliderInputs in = {v[VR_ballast_mass], v[VR_battery_position], v[VR_density_offset]};
     clamp_command(inst->params.tank_capacity, &in.ballast_mass);
     glider_state_from_velocities(&inst->params, v[VR_x0], v[VR_z0], v[VR_theta0], v[VR_U0], v[VR_W0],
                                  v[VR_Q0], in.ballast_mass, in.battery_position, &in, inst->core.state);
@@ -260,7 +274,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     Core *k = &inst->core;
     k->time = startTime;
     k->command_time = startTime;
-    k->battery_command_time = startTime;
+    for (int j = 0; j < N_EXTRA_INPUTS; j++) k->extra_time[j] = startTime;
     k->stop_time_defined = stopTimeDefined ? 1 : 0;
     k->stop_time = stopTime;
     k->experiment_tolerance = toleranceDefined ? tolerance : 0.0;
@@ -370,6 +384,11 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
                           info->name, value[i]);
             return fmi2Error;
         }
+        if (vr[i] == VR_density_offset && !(value[i] > -k->values[VR_rho])) {
+            LOG_ERROR_MSG(inst, "fmi2SetReal: density_offset = %g kg/m3 would make the water's density rho + "
+                                "density_offset not positive; the value is not changed", value[i]);
+            return fmi2Error;
+        }
         if (vr[i] != VR_ballast_mass && (value[i] < info->min || value[i] > info->max)) {
             LOG_ERROR_MSG(inst, "fmi2SetReal: %s = %g is outside its range [%g, %g]; the value is not changed",
                           info->name, value[i], info->min, info->max);
@@ -391,10 +410,11 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
             k->command_rate = 0.0;
             k->command_time = k->time;
         }
-        if (vr[i] == VR_battery_position) {
-            if (x != inputs_at(inst, k->time).battery_position || k->battery_command_rate != 0.0) k->input_changed = 1;
-            k->battery_command_rate = 0.0;
-            k->battery_command_time = k->time;
+        int j = extra_input(vr[i]);
+        if (j >= 0) {
+            if (x != extra_at(inst, j, k->time) || k->extra_rate[j] != 0.0) k->input_changed = 1;
+            k->extra_rate[j] = 0.0;
+            k->extra_time[j] = k->time;
         }
         k->values[vr[i]] = x;
     }
@@ -542,7 +562,8 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
     for (int i = 0; i < GLIDER_N_STATES; i++)
         if (!isfinite(k->state[i])) return "it holds a non-finite state";
     if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate) ||
-        !isfinite(k->battery_command_rate) || !isfinite(k->battery_command_time))
+        !isfinite(k->extra_rate[EXTRA_BATTERY]) || !isfinite(k->extra_time[EXTRA_BATTERY]) ||
+        !isfinite(k->extra_rate[EXTRA_DENSITY]) || !isfinite(k->extra_time[EXTRA_DENSITY]))
         return "it holds a non-finite time";
     const OdeSolver *s = &k->solver;
     if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
@@ -622,7 +643,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     NOT_NULL("fmi2SetRealInputDerivatives", order, nvr)
     NOT_NULL("fmi2SetRealInputDerivatives", value, nvr)
     for (size_t i = 0; i < nvr; i++) {
-        if (vr[i] != VR_ballast_mass && vr[i] != VR_battery_position) {
+        if (vr[i] != VR_ballast_mass && extra_input(vr[i]) < 0) {
             LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: value reference %u is not a real input", (unsigned)vr[i]);
             return fmi2Error;
         }
@@ -640,8 +661,9 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     Core *k = &inst->core;
     for (size_t i = 0; i < nvr; i++) {
         /* Either input's ramp starts from its value set last, now. */
-        double *rate = vr[i] == VR_ballast_mass ? &k->command_rate : &k->battery_command_rate;
-        double *since = vr[i] == VR_ballast_mass ? &k->command_time : &k->battery_command_time;
+        int j = extra_input(vr[i]);
+        double *rate = j < 0 ? &k->command_rate : &k->extra_rate[j];
+        double *since = j < 0 ? &k->command_time : &k->extra_time[j];
         if (value[i] != *rate) k->input_changed = 1;
         *rate = value[i];
         *since = k->time;
@@ -683,7 +705,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
     OdeStatus result = ode_integrate(&k->solver, rhs, inst, &t_reached, k->state, t_end, max_steps,
-                                     !k->input_changed, k->command_rate == 0.0 && k->battery_command_rate == 0.0);
+                                     !k->input_changed,
+                                     k->command_rate == 0.0 && k->extra_rate[EXTRA_BATTERY] == 0.0 &&
+                                         k->extra_rate[EXTRA_DENSITY] == 0.0);
     k->input_changed = 0;
     k->outputs_stale = 1;
     if (result != ODE_OK) {

@@ -95,7 +95,7 @@ static void velocities_from_momenta(const GliderParams *p, const double *s, Glid
 /* External generalized forces Q*, eq. (3.4), in the body frame about the CB. */
 static void external_forces(const GliderParams *p, GliderPoint *o) {
     /* weight minus buoyancy, along inertial z; buoyancy at the CB, of the volume under water */
-    double net_weight = (o->M - p->rho * p->v * o->displaced_fraction) * p->g;
+    double net_weight = (o->M - o->density * p->v * o->displaced_fraction) * p->g;
     double U = o->U, W = o->W, V = o->speed, a = o->alpha;
     /* Weight at the CM, buoyancy at the CB; inertial z is (-sin, cos) in the body frame. */
     double fu = -net_weight * o->sin_theta;
@@ -117,6 +117,7 @@ static void external_forces(const GliderParams *p, GliderPoint *o) {
 void glider_evaluate(const GliderParams *p, const double *s, const GliderInputs *in, GliderPoint *o) {
     mass_properties(p, s[STATE_TANK_MASS], s[STATE_BATTERY], in, o);
     o->displaced_fraction = glider_displaced_fraction(p, s[STATE_Z]);
+    o->density = p->rho + in->density_offset;
     velocities_from_momenta(p, s, o);
     o->speed = sqrt(o->U * o->U + o->W * o->W);
     o->alpha = (o->speed > 0.0) ? atan2(o->W, o->U) : 0.0;  /* at rest: no flow, no angle */
@@ -178,7 +179,7 @@ void glider_invariants(const GliderParams *p, const double *s, const GliderPoint
     double xi = (z - p->surface_z) * p->inv_hull_height + 0.5, D = 0.0;
     if (xi <= 0.0) D = xi - 0.5;
     else if (xi < 1.0) D = xi - 0.5 - xi * xi * xi * xi * (2.5 + xi * (-3.0 + xi));
-    out->mechanical_energy = T - o->M * p->g * z_cm + p->rho * p->v * p->g * (z - p->hull_height * D);
+    out->mechanical_energy = T - o->M * p->g * z_cm + o->density * p->v * p->g * (z - p->hull_height * D);
 }
 
 const char *glider_check_params(const GliderParams *p) {

@@ -46,6 +46,7 @@ void glider_derive(GliderParams *p);
 typedef struct {
     double ballast_mass;      /* kg of water commanded in the tank */
     double battery_position;  /* m: commanded battery offset along e1 */
+    double density_offset;    /* kg/m3: in-situ water density minus rho (0: the paper's water) */
 } GliderInputs;
 
 /* Everything that follows from one state and the commands. */
@@ -58,6 +59,7 @@ typedef struct {
     double x_CB_tank_rate;      /* 4th quasi-velocity, d(x_CB_tank)/dt */
     double battery_rate;        /* battery velocity along e1, d(offset)/dt */
     double displaced_fraction;  /* of the volume v under water: 1 away from the surface */
+    double density;             /* of the water around the glider, rho + density_offset */
     double U, W, Q;             /* quasi-velocities */
     double speed, alpha;        /* eq. (3.5) */
     double sin_theta, cos_theta;

@@ -65,3 +65,12 @@ def test_energy_is_conserved_while_bobbing_through_the_surface(fmu):
         drifts.append(np.max(np.abs(r["mechanical_energy"] - r["mechanical_energy"][0])) / scale)
     assert drifts[0] < 1e-5, drifts
     assert drifts[1] < drifts[0] / 10, drifts  # the integrator's drift: the surface force is conservative
+
+
+def test_density_offset_is_water_of_that_much_higher_density(fmu):
+    denser = fly(constant(2.2), 300, 1.0, dict(density_offset=10.0), fmu)
+    same = fly(constant(2.2), 300, 1.0, dict(rho=P["rho"] + 10.0), fmu)
+    for name in ("z", "theta", "speed", "net_buoyancy", "mechanical_energy"):
+        np.testing.assert_allclose(denser[name], same[name], rtol=1e-12, atol=1e-12, err_msg=name)
+    paper = fly(constant(2.2), 300, 1.0, fmu=fmu)
+    assert denser["z"][-1] < paper["z"][-1] - 1.0  # 0.27 kg more buoyancy: it sinks less
