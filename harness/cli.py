@@ -6,7 +6,7 @@ import math
 import sys
 from pathlib import Path
 
-from . import analysis, checks, results as results_io
+from . import analysis, checks, params as params_io, replay_cli, results as results_io
 from .fmu import DEFAULT_FMU, REPO, parameter_defaults
 from .schedules import CsvSchedule, DepthSchedule, PaperSchedule
 from .simulate import FlightError, fly
@@ -51,12 +51,23 @@ def parse_param(text):
     return name, number
 
 
+def file_params(args):
+    """--params FILE: the FMU parameters of a parameter file (calibrate writes them); --param overrides."""
+    if getattr(args, "params", None) is None:
+        return {}
+    try:
+        return params_io.fmu_params(params_io.load_params(args.params))
+    except params_io.ParamsError as error:
+        raise UsageError(str(error)) from None
+
+
 def add_flight_options(p):
     p.add_argument("--scenario", choices=("paper", "depth", "csv"), default=None,
                    help="which mission to fly (default paper, or csv when --schedule-csv is given)")
     p.add_argument("--schedule-csv", type=Path, help="a ballast schedule of your own (time,ballast_mass)")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="override an FMU parameter (repeatable), e.g. --param K_D0=8")
+    p.add_argument("--params", type=Path, metavar="FILE", help="FMU parameters from a JSON file (name -> value)")
     p.add_argument("--stop-time", type=float, help="s (paper: 2000; depth: a cap of 20000, the mission ends "
                                                     "when its cycles are done; csv: the last time in the file)")
     p.add_argument("--step", type=float, default=1.0, help="communication step, s (default 1)")
@@ -73,7 +84,7 @@ def add_flight_options(p):
 
 def mission(args):
     """Validate the flight options; returns a dict that describes the flight and a schedule factory."""
-    params = dict(parse_param(text) for text in args.param)
+    params = {**file_params(args), **dict(parse_param(text) for text in args.param)}
     scenario = args.scenario or ("csv" if args.schedule_csv else "paper")
     if scenario == "csv" and not args.schedule_csv:
         raise UsageError("--scenario csv needs --schedule-csv FILE")
@@ -214,7 +225,7 @@ def cmd_check(args):
 
 
 def cmd_trim(args):
-    params = dict(parse_param(text) for text in args.param)
+    params = {**file_params(args), **dict(parse_param(text) for text in args.param)}
     try:
         glide = steady_glide(args.ballast_mass, params)
     except ValueError as error:
@@ -264,6 +275,7 @@ def cmd_sweep(args):
         if args.samples < 1:
             raise UsageError("--samples must be at least 1")
         samples = sweep.random_samples(ranges, args.samples, args.seed)
+    samples = [{**file_params(args), **sample} for sample in samples]
     if not Path(args.fmu).exists():
         raise UsageError(f"{args.fmu} does not exist: run ./build.sh first")
     out_dir = args.output_dir or REPO / "out" / "sweep"
@@ -297,6 +309,7 @@ def build_parser():
     p = sub.add_parser("trim", help="the steady glide at a ballast mass, from the force and moment balances")
     p.add_argument("--ballast-mass", type=float, required=True, help="kg of water in the tank")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
+    p.add_argument("--params", type=Path, metavar="FILE", help="parameters from a JSON file (name -> value)")
     p.set_defaults(func=cmd_trim)
     p = sub.add_parser("sweep", help="one depth mission per sample of parameters, on Dask; a table and trade-off plots",
                        description="Sweep FMU parameters (and the mission's heavy, light, target_depth and "
@@ -316,11 +329,13 @@ def build_parser():
     p.add_argument("--serial", action="store_true", help="no Dask: fly the missions one after another here")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--output-dir", type=Path, help="where to write (default out/sweep/)")
+    p.add_argument("--params", type=Path, metavar="FILE", help="base FMU parameters from a JSON file (name -> value)")
     p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("golden", help="regenerate tests/data/golden_paper.csv from the current FMU, on purpose")
     p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
     p.set_defaults(func=cmd_golden)
+    replay_cli.add_commands(sub)
     return parser
 
 
