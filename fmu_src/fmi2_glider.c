@@ -660,7 +660,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     }
     Core *k = &inst->core;
     for (size_t i = 0; i < nvr; i++) {
-        /* Either input's ramp starts from its value set last, now. */
+        /* Each input's ramp starts from its value set last, now. */
         int j = extra_input(vr[i]);
         double *rate = j < 0 ? &k->command_rate : &k->extra_rate[j];
         double *since = j < 0 ? &k->command_time : &k->extra_time[j];

@@ -193,3 +193,17 @@ def test_a_bad_parameter_file_is_refused(amadeus, tmp_path):
 def test_a_fit_that_does_not_converge_says_so(amadeus):
     with pytest.raises(CalibrationError, match="the fit did not converge"):
         calibrate(amadeus, ("K_D0", "K_M"), max_evaluations=2)
+
+
+def test_sweep_takes_its_base_parameters_from_a_file(tmp_path):
+    params = tmp_path / "p.json"
+    params.write_text(json.dumps({"K_D": 600.0, "fit": {"note": "skipped"}}))
+    tables = []
+    for extra in ([], ["--params", params]):
+        out = tmp_path / f"sweep{len(extra)}"
+        run = harness("sweep", "--vary", "K_D0=7:8", "--samples", "1", "--serial", "--no-progress", "--cycles", "1",
+                      *extra, "--output-dir", out)
+        assert run.returncode == 0, run.stderr
+        assert "1 missions, 0 failed" in run.stdout
+        tables.append((out / "sweep.csv").read_text().splitlines())
+    assert tables[0][0] == tables[1][0] and tables[0][1] != tables[1][1]  # same sample, another K_D: other figures
