@@ -26,6 +26,10 @@ typedef char model_description_has_the_physics_states[(N_MODEL_STATES == GLIDER_
 static const fmi2ValueReference STATE_VRS[GLIDER_N_STATES] = MODEL_STATE_VRS;
 static const fmi2ValueReference DERIVATIVE_VRS[GLIDER_N_STATES] = MODEL_DERIVATIVE_VRS;
 
+/* The inputs, each a value plus a ramp from fmi2SetRealInputDerivatives. */
+enum { INPUT_BALLAST, INPUT_BATTERY, INPUT_DENSITY, N_INPUTS };
+static const fmi2ValueReference INPUT_VRS[N_INPUTS] = {VR_ballast_mass, VR_battery_position, VR_density_offset};
+
 /* Everything that fmi2GetFMUstate saves: the simulation, and nothing of the host's. */
 typedef struct {
     double values[N_VARIABLES];      /* every variable, indexed by value reference */
@@ -34,12 +38,13 @@ typedef struct {
     double time;
     double stop_time;
     double experiment_tolerance;     /* from fmi2SetupExperiment, 0 if not given */
-    double command_rate;             /* d(ballast_mass)/dt from fmi2SetRealInputDerivatives */
-    double command_time;             /* when ballast_mass was set: the ramp starts there */
+    double input_rate[N_INPUTS];     /* d(input)/dt from fmi2SetRealInputDerivatives */
+    double input_time[N_INPUTS];     /* when each input was set: its ramp starts there */
     int stop_time_defined;
     int outputs_stale;               /* values[] of outputs need recomputing */
     int input_changed;               /* the command function changed since the last doStep */
-    double integrated_value, integrated_rate, integrated_time;  /* the command function the last doStep flew */
+    double integrated_value[N_INPUTS], integrated_rate[N_INPUTS], integrated_time[N_INPUTS]; /* the input
+                                      functions the last doStep flew */
     Mode mode;
 } Core;
 
@@ -113,6 +118,13 @@ static void params_from_values(Instance *inst) {
     p->added_mass_U = v[VR_added_mass_U];
     p->added_mass_W = v[VR_added_mass_W];
     p->added_inertia_Q = v[VR_added_inertia_Q];
+    p->battery_mass = v[VR_battery_mass];
+    p->battery_x = v[VR_battery_x];
+    p->battery_z = v[VR_battery_z];
+    p->battery_speed = v[VR_battery_speed];
+    p->battery_time_constant = v[VR_battery_time_constant];
+    p->surface_z = v[VR_surface_z];
+    p->hull_height = v[VR_hull_height];
     glider_derive(p);
 }
 
@@ -123,11 +135,37 @@ static int clamp_command(double capacity, double *command) {
     return 0;
 }
 
-/* The command at time t: the value set, plus the ramp set by fmi2SetRealInputDerivatives. */
+/* Input j at time t: the value set, plus the ramp set by fmi2SetRealInputDerivatives. */
+static double input_at(const Instance *inst, int j, double t) {
+    const Core *k = &inst->core;
+    return k->values[INPUT_VRS[j]] + k->input_rate[j] * (t - k->input_time[j]);
+}
+
+/* The ballast command at time t, clamped into the tank. */
 static double command_at(const Instance *inst, double t) {
-    double command = inst->core.values[VR_ballast_mass] + inst->core.command_rate * (t - inst->core.command_time);
+    double command = input_at(inst, INPUT_BALLAST, t);
     clamp_command(inst->params.tank_capacity, &command);
     return command;
+}
+
+/* Every input at time t. */
+static GliderInputs inputs_at(const Instance *inst, double t) {
+    GliderInputs in = {command_at(inst, t), input_at(inst, INPUT_BATTERY, t), input_at(inst, INPUT_DENSITY, t)};
+    return in;
+}
+
+/* -1, or which input vr is. */
+static int input_index(fmi2ValueReference vr) {
+    for (int j = 0; j < N_INPUTS; j++)
+        if (vr == INPUT_VRS[j]) return j;
+    return -1;
+}
+
+/* 1 if every input is constant in time (the Rosenbrock method then needs no df/dt). */
+static int inputs_constant(const Core *k) {
+    for (int j = 0; j < N_INPUTS; j++)
+        if (k->input_rate[j] != 0.0) return 0;
+    return 1;
 }
 
 static void compute_outputs(Instance *inst) {
@@ -137,10 +175,10 @@ static void compute_outputs(Instance *inst) {
     double ds[GLIDER_N_STATES];
     double *v = k->values;
     const double *s = k->state;
-    double command = command_at(inst, k->time);
-    glider_evaluate(&inst->params, s, command, &pt);
+    GliderInputs in = inputs_at(inst, k->time);
+    glider_evaluate(&inst->params, s, &in, &pt);
     glider_invariants(&inst->params, s, &pt, &inv);
-    glider_derivatives(&inst->params, s, command, ds);
+    glider_derivatives(&inst->params, s, &in, ds);
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         v[STATE_VRS[i]] = s[i];
         v[DERIVATIVE_VRS[i]] = ds[i];
@@ -153,7 +191,8 @@ static void compute_outputs(Instance *inst) {
     v[VR_x_CB_tank] = pt.x_CB_tank;
     v[VR_x_CB_CM] = pt.x_CB_CM;
     v[VR_z_CB_CM] = pt.z_CB_CM;
-    v[VR_net_buoyancy] = (inst->params.rho * inst->params.v - pt.M) * inst->params.g;
+    v[VR_net_buoyancy] = (pt.density * inst->params.v * pt.displaced_fraction - pt.M) * inst->params.g;
+    v[VR_displaced_volume] = inst->params.v * pt.displaced_fraction;
     v[VR_momentum_x] = inv.momentum_x;
     v[VR_momentum_z] = inv.momentum_z;
     v[VR_angular_momentum] = inv.angular_momentum;
@@ -164,25 +203,28 @@ static void compute_outputs(Instance *inst) {
     k->outputs_stale = 0;
 }
 
-/* The initial state: the tank holds the commanded mass, velocities from U0, W0, Q0. */
+/* The initial state: the tank holds the commanded mass, the battery sits at its commanded offset,
+ * velocities from U0, W0, Q0. */
 static void initial_state(Instance *inst) {
     const double *v = inst->core.values;
     params_from_values(inst);
-    double command = v[VR_ballast_mass];
-    clamp_command(inst->params.tank_capacity, &command);
+    GliderInputs in = {v[VR_ballast_mass], v[VR_battery_position], v[VR_density_offset]};
+    clamp_command(inst->params.tank_capacity, &in.ballast_mass);
     glider_state_from_velocities(&inst->params, v[VR_x0], v[VR_z0], v[VR_theta0], v[VR_U0], v[VR_W0],
-                                 v[VR_Q0], command, command, inst->core.state);
+                                 v[VR_Q0], in.ballast_mass, in.battery_position, &in, inst->core.state);
     inst->core.outputs_stale = 1;
 }
 
 static void rhs(void *context, const signed char *side, double t, const double *y, double *dydt) {
     const Instance *inst = (const Instance *)context;
-    glider_derivatives_on_branch(&inst->params, y, command_at(inst, t), side, dydt);
+    GliderInputs in = inputs_at(inst, t);
+    glider_derivatives_on_branch(&inst->params, y, &in, side, dydt);
 }
 
 static void switching(void *context, double t, const double *y, double *g) {
     const Instance *inst = (const Instance *)context;
-    glider_switching_functions(&inst->params, y, command_at(inst, t), g);
+    GliderInputs in = inputs_at(inst, t);
+    glider_switching_functions(&inst->params, y, &in, g);
 }
 
 static void reset_instance(Instance *inst) {
@@ -248,7 +290,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     }
     Core *k = &inst->core;
     k->time = startTime;
-    k->command_time = startTime;
+    for (int j = 0; j < N_INPUTS; j++) k->input_time[j] = startTime;
     k->stop_time_defined = stopTimeDefined ? 1 : 0;
     k->stop_time = stopTime;
     k->experiment_tolerance = toleranceDefined ? tolerance : 0.0;
@@ -292,7 +334,11 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
                     "parameter %g; integrating at %g (set the parameter to loosen it)",
                     k->experiment_tolerance, rtol, rtol);
     }
-    ode_init(&k->solver, rtol, rtol);
+    /* The error norm is the RMS over all GLIDER_N_STATES states; the battery offset is the eighth,
+     * with no error while the battery rests. Scaled so, the tolerance keeps meaning the RMS over the
+     * seven states of the paper's model, and the paper's flights do not change. */
+    double rms_share = sqrt((double)(GLIDER_N_STATES - 1) / GLIDER_N_STATES);
+    ode_init(&k->solver, rtol * rms_share, rtol * rms_share);
     initial_state(inst);
     k->mode = inst->host.type == fmi2CoSimulation ? MODE_STEP_COMPLETE : MODE_EVENT;
     log_message(inst, fmi2OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
@@ -379,6 +425,11 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
                           info->name, value[i]);
             return fmi2Error;
         }
+        if (vr[i] == VR_density_offset && !(value[i] > -k->values[VR_rho])) {
+            LOG_ERROR_MSG(inst, "fmi2SetReal: density_offset = %g kg/m3 would make the water's density rho + "
+                                "density_offset not positive; the value is not changed", value[i]);
+            return fmi2Error;
+        }
         if (vr[i] != VR_ballast_mass && (value[i] < info->min || value[i] > info->max)) {
             LOG_ERROR_MSG(inst, "fmi2SetReal: %s = %g is outside its range [%g, %g]; the value is not changed",
                           info->name, value[i], info->min, info->max);
@@ -395,10 +446,14 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
                             value[i], k->values[VR_tank_capacity], x);
                 status = fmi2Warning;
             }
+        }
+        int j = input_index(vr[i]);
+        if (j >= 0) {
             /* A new value starts a new staircase step, or a new ramp. */
-            if (x != command_at(inst, k->time) || k->command_rate != 0.0) k->input_changed = 1;
-            k->command_rate = 0.0;
-            k->command_time = k->time;
+            double now = j == INPUT_BALLAST ? command_at(inst, k->time) : input_at(inst, j, k->time);
+            if (x != now || k->input_rate[j] != 0.0) k->input_changed = 1;
+            k->input_rate[j] = 0.0;
+            k->input_time[j] = k->time;
         }
         k->values[vr[i]] = x;
     }
@@ -545,8 +600,12 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
         if (!isfinite(k->values[i])) return "it holds a non-finite value";
     for (int i = 0; i < GLIDER_N_STATES; i++)
         if (!isfinite(k->state[i])) return "it holds a non-finite state";
-    if (!isfinite(k->time) || !isfinite(k->solver.h) || !isfinite(k->command_rate) || !isfinite(k->integrated_value) ||
-        !isfinite(k->integrated_rate) || !isfinite(k->integrated_time))
+    int finite_inputs = 1;
+    for (int j = 0; j < N_INPUTS; j++)
+        finite_inputs = finite_inputs && isfinite(k->input_rate[j]) && isfinite(k->input_time[j]) &&
+                        isfinite(k->integrated_value[j]) && isfinite(k->integrated_rate[j]) &&
+                        isfinite(k->integrated_time[j]);
+    if (!isfinite(k->time) || !isfinite(k->solver.h) || !finite_inputs)
         return "it holds a non-finite time";
     const OdeSolver *s = &k->solver;
     if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
@@ -632,7 +691,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     NOT_NULL("fmi2SetRealInputDerivatives", order, nvr)
     NOT_NULL("fmi2SetRealInputDerivatives", value, nvr)
     for (size_t i = 0; i < nvr; i++) {
-        if (vr[i] != VR_ballast_mass) {
+        if (input_index(vr[i]) < 0) {
             LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: value reference %u is not a real input", (unsigned)vr[i]);
             return fmi2Error;
         }
@@ -642,15 +701,18 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
             return fmi2Error;
         }
         if (!isfinite(value[i])) {
-            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: the derivative of ballast_mass must be finite (got %g)",
-                          value[i]);
+            LOG_ERROR_MSG(inst, "fmi2SetRealInputDerivatives: the derivative of %s must be finite (got %g)",
+                          VARIABLES[vr[i]].name, value[i]);
             return fmi2Error;
         }
     }
+    Core *k = &inst->core;
     for (size_t i = 0; i < nvr; i++) {
-        if (value[i] != inst->core.command_rate) inst->core.input_changed = 1;
-        inst->core.command_rate = value[i];
-        inst->core.command_time = inst->core.time;
+        /* Each input's ramp starts from its value set last, now. */
+        int j = input_index(vr[i]);
+        if (value[i] != k->input_rate[j]) k->input_changed = 1;
+        k->input_rate[j] = value[i];
+        k->input_time[j] = k->time;
     }
     inst->core.outputs_stale = 1;
     return fmi2OK;
@@ -686,20 +748,27 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     k->time = t_end;
     return fmi2OK;
 #endif
-    /* A master that sets the ramp's value and slope again at every point (the harness, the C bench)
-     * has not changed the command: keep the integrator's last evaluation then. */
-    if (k->input_changed && k->command_rate == k->integrated_rate) {
-        double now = k->values[VR_ballast_mass] + k->command_rate * (k->time - k->command_time);
-        double before = k->integrated_value + k->integrated_rate * (k->time - k->integrated_time);
-        if (fabs(now - before) <= 4 * DBL_EPSILON * fmax(1.0, fabs(before))) k->input_changed = 0;
+    /* A master that sets the ramps' values and slopes again at every point (the harness, the C bench)
+     * has not changed the inputs: keep the integrator's last evaluation then. */
+    if (k->input_changed) {
+        int same = 1;
+        for (int j = 0; j < N_INPUTS && same; j++) {
+            double now = input_at(inst, j, k->time);
+            double before = k->integrated_value[j] + k->integrated_rate[j] * (k->time - k->integrated_time[j]);
+            same = k->input_rate[j] == k->integrated_rate[j] &&
+                   fabs(now - before) <= 4 * DBL_EPSILON * fmax(1.0, fabs(before));
+        }
+        if (same) k->input_changed = 0;
     }
-    k->integrated_value = k->values[VR_ballast_mass];
-    k->integrated_rate = k->command_rate;
-    k->integrated_time = k->command_time;
+    for (int j = 0; j < N_INPUTS; j++) {
+        k->integrated_value[j] = k->values[INPUT_VRS[j]];
+        k->integrated_rate[j] = k->input_rate[j];
+        k->integrated_time[j] = k->input_time[j];
+    }
     double t_reached = k->time;
     long max_steps = (long)k->values[VR_max_integrator_steps];  /* bounded, so that no call can hang */
     OdeStatus result = ode_integrate(&k->solver, rhs, switching, inst, &t_reached, k->state, t_end, max_steps,
-                                     !k->input_changed, k->command_rate == 0.0);
+                                     !k->input_changed, inputs_constant(k));
     k->input_changed = 0;
     k->outputs_stale = 1;
     if (result != ODE_OK) {
@@ -851,7 +920,8 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
     if (bad_state_count(inst, "fmi2GetDerivatives", nx)) return fmi2Error;
     NOT_NULL("fmi2GetDerivatives", derivatives, nx)
     if (inst->core.mode == MODE_INITIALIZATION) initial_state(inst);
-    glider_derivatives(&inst->params, inst->core.state, command_at(inst, inst->core.time), derivatives);
+    GliderInputs in = inputs_at(inst, inst->core.time);
+    glider_derivatives(&inst->params, inst->core.state, &in, derivatives);
     for (size_t i = 0; i < nx; i++) {
         if (!isfinite(derivatives[i]))
             return not_finite(inst, "fmi2GetDerivatives", VARIABLES[DERIVATIVE_VRS[i]].name, derivatives[i]);

@@ -34,17 +34,21 @@ VARIABILITIES = ("constant", "fixed", "tunable", "discrete", "continuous")
 # glider's velocities come from the momenta and the mass properties, and the tank's CM moves at
 # the pump flow, which is computed from the command within the step: so everything computed from
 # the velocities depends on the input; the positions, pitch, momenta and tank mass are states and
-# do not. "initial" lists the InitialUnknowns that depend on fewer knowns than all parameters and
+# do not. The pitch battery is the same kind of prescribed internal motion (its offset a state, its
+# velocity computed from battery_position within the step); buoyancy follows density_offset and,
+# near the sea surface, the depth. "initial" lists the InitialUnknowns that depend on fewer knowns than all parameters and
 # inputs (the default when the list is absent), by name.
 
 _VELOCITIES = {"momentum_U": "dependent", "momentum_W": "dependent", "angular_momentum_CB": "dependent",
-               "tank_mass": "dependent", "ballast_mass": "dependent"}
-_FORCES = {"theta": "dependent", **_VELOCITIES}
+               "tank_mass": "dependent", "ballast_mass": "dependent",
+               "battery_offset": "dependent", "battery_position": "dependent"}
+_KINEMATICS = {"theta": "dependent", **_VELOCITIES}
+_FORCES = {"z": "dependent", "density_offset": "dependent", **_KINEMATICS}
 
 DEPENDENCIES = {
     "Glider": dict(
-        states=["x", "z", "theta", "momentum_U", "momentum_W", "angular_momentum_CB", "tank_mass"],
-        inputs=["ballast_mass"],
+        states=["x", "z", "theta", "momentum_U", "momentum_W", "angular_momentum_CB", "tank_mass", "battery_offset"],
+        inputs=["ballast_mass", "battery_position", "density_offset"],
         unknowns={
             "x": {"x": "constant"},
             "z": {"z": "constant"},
@@ -52,23 +56,27 @@ DEPENDENCIES = {
             "tank_mass": {"tank_mass": "constant"},
             "U": _VELOCITIES, "W": _VELOCITIES, "Q": _VELOCITIES,
             "speed": _VELOCITIES, "alpha": _VELOCITIES,
-            "glide_path_angle": _FORCES,
+            "glide_path_angle": _KINEMATICS,
             "tank_mass_rate": {"tank_mass": "dependent", "ballast_mass": "dependent"},
             "x_CB_tank": {"tank_mass": "fixed"},
-            "x_CB_CM": {"tank_mass": "dependent"},
+            "x_CB_CM": {"tank_mass": "dependent", "battery_offset": "dependent"},
             "z_CB_CM": {"tank_mass": "dependent"},
-            "net_buoyancy": {"tank_mass": "fixed"},
+            "net_buoyancy": {"tank_mass": "fixed", "z": "dependent", "density_offset": "dependent"},
+            "battery_offset": {"battery_offset": "constant"},
+            "battery_rate": {"battery_offset": "dependent", "battery_position": "dependent"},
+            "displaced_volume": {"z": "dependent"},
             "momentum_x": {"theta": "dependent", "momentum_U": "dependent", "momentum_W": "dependent"},
             "momentum_z": {"theta": "dependent", "momentum_U": "dependent", "momentum_W": "dependent"},
             "angular_momentum": {"x": "dependent", "z": "dependent", "theta": "dependent", "momentum_U": "dependent",
                                  "momentum_W": "dependent", "angular_momentum_CB": "constant"},
-            "mechanical_energy": {"z": "dependent", **_FORCES},
-            "x_rate": _FORCES, "z_rate": _FORCES,
-            "der_momentum_U": _FORCES, "der_momentum_W": _FORCES, "der_angular_momentum_CB": _FORCES,
+            "mechanical_energy": _FORCES,
+            "x_rate": _KINEMATICS, "z_rate": _KINEMATICS,
+            # buoyancy acts at the CB: it has no moment about it
+            "der_momentum_U": _FORCES, "der_momentum_W": _FORCES, "der_angular_momentum_CB": _KINEMATICS,
             # the integrator's counters change only in fmi2DoStep
             "integrator_steps": {}, "rhs_evaluations": {}, "stiff_steps": {},
         },
-        initial={"x": ["x0"], "z": ["z0"], "theta": ["theta0"],
+        initial={"x": ["x0"], "z": ["z0"], "theta": ["theta0"], "battery_offset": ["battery_position"],
                  "integrator_steps": [], "rhs_evaluations": [], "stiff_steps": []},
     ),
     "BallastController": dict(

@@ -31,7 +31,7 @@ def test_model_structure_is_the_generated_one(path):
         f"python3 fmu_src/generate_variables.py --write-model-structure {path.relative_to(REPO)}")
 
 
-NEW_VARIABLE = ('    <ScalarVariable name="battery_position" valueReference="{vr}" causality="{causality}" '
+NEW_VARIABLE = ('    <ScalarVariable name="new_sensor" valueReference="{vr}" causality="{causality}" '
                 'variability="continuous"{initial} description="a new variable"><Real unit="m"{start}/></ScalarVariable>\n')
 
 
@@ -44,7 +44,7 @@ def test_a_new_variable_without_declared_dependencies_stops_the_generator(tmp_pa
                                 start="" if causality == "output" else ' start="0"')
     path = tmp_path / "modelDescription.xml"
     path.write_text(text.replace("  </ModelVariables>", extra + "  </ModelVariables>"))
-    with pytest.raises(SystemExit, match="battery_position"):
+    with pytest.raises(SystemExit, match="new_sensor"):
         generate_variables.model_structure(path)
 
 
@@ -58,6 +58,13 @@ def declared(path):
 
 def moved(before, after, names):
     return {n for n, a, b in zip(names, before, after) if a != b}
+
+
+# A glider whose every dependency is alive: a battery that moves the CM, the CB 15 m deep at the
+# sea surface, so that buoyancy follows the depth (the default surface is out of reach).
+ALIVE = {"battery_mass": 2.0, "battery_x": 0.1, "surface_z": 15.0}
+
+INPUT_STEPS = {"ballast_mass": 2.21, "battery_position": 0.01, "density_offset": 0.5}
 
 
 def instance(md, fmu, kind, messages):
@@ -77,18 +84,20 @@ def test_glider_outputs_follow_the_input_exactly_as_declared(fmu):
     messages = []
     slave, folder = instance(md, fmu, "cs", messages)
     try:
+        slave.setReal([vr["battery_mass"], vr["battery_x"]], [ALIVE["battery_mass"], ALIVE["battery_x"]])
         slave.enterInitializationMode()
         slave.exitInitializationMode()
         for i in range(60):  # to a steady glide, the tank at rest near its command (the pump not saturated)
             slave.doStep(currentCommunicationPoint=float(i), communicationStepSize=1.0)
-        before = slave.getReal([vr[n] for n in outputs])
-        slave.setReal([vr["ballast_mass"]], [2.21])
-        slave.setRealInputDerivatives([vr["ballast_mass"]], [1], [0.001])
-        after = slave.getReal([vr[n] for n in outputs])
-        expected = {n for n in outputs if "ballast_mass" in deps[n]}
-        assert moved(before, after, outputs) == expected
-        assert expected >= {"U", "W", "Q", "speed", "alpha", "tank_mass_rate"}
-        assert not expected & {"x", "z", "theta", "tank_mass"}
+        for name, value in INPUT_STEPS.items():
+            before = slave.getReal([vr[n] for n in outputs])
+            slave.setReal([vr[name]], [value])
+            slave.setRealInputDerivatives([vr[name]], [1], [0.001])
+            after = slave.getReal([vr[n] for n in outputs])
+            expected = {n for n in outputs if name in deps[n]}
+            assert moved(before, after, outputs) == expected, name
+            assert not expected & {"x", "z", "theta", "tank_mass", "battery_offset"}, name
+        assert {"U", "W", "Q", "speed", "alpha", "tank_mass_rate"} <= {n for n in outputs if "ballast_mass" in deps[n]}
         slave.terminate()
     finally:
         slave.freeInstance()
@@ -105,6 +114,7 @@ def test_glider_outputs_and_derivatives_follow_each_state_and_the_input_exactly_
     messages = []
     model, folder = instance(md, fmu, "me", messages)
     try:
+        model.setReal([vr[n] for n in ALIVE], list(ALIVE.values()))
         model.enterInitializationMode()
         model.exitInitializationMode()
         model.newDiscreteStates()
@@ -135,10 +145,13 @@ def test_glider_outputs_and_derivatives_follow_each_state_and_the_input_exactly_
             set_states(x)
             expected = {n for n in names if state in deps[unknown_of[n]]}
             assert moved(base, observe(), names) == expected, state
-        set_states(x0)
-        model.setReal([vr["ballast_mass"]], [2.21])
-        expected = {n for n in names if "ballast_mass" in deps[unknown_of[n]]}
-        assert moved(base, observe(), names) == expected
+        for name, value in INPUT_STEPS.items():
+            set_states(x0)
+            start = model.getReal([vr[name]])[0]
+            model.setReal([vr[name]], [value])
+            expected = {n for n in names if name in deps[unknown_of[n]]}
+            assert moved(base, observe(), names) == expected, name
+            model.setReal([vr[name]], [start])
         model.terminate()
     finally:
         model.freeInstance()

@@ -25,15 +25,19 @@ STOP_TIME, OUTPUT_INTERVAL, RELATIVE_TOLERANCE = 2000.0, 1.0, 1e-6
 REFERENCE = ["x", "z", "theta", "speed", "tank_mass"]  # the rules recommend at most 10 variables
 
 
-def paper_schedule():
+def paper_schedule(model):
     """The paper schedule (harness/data/paper_schedule.csv, its corners) held over each communication step,
     as a co-simulation master gives it: two rows at each step's time, so that every importer, whatever it
-    does between rows, and model exchange (an input event at each step) fly the same input."""
+    does between rows, and model exchange (an input event at each step) fly the same input. The other
+    inputs are held at their start values."""
     corners = np.genfromtxt(REPO / "harness/data/paper_schedule.csv", delimiter=",", names=True)
     starts = np.arange(0.0, STOP_TIME, OUTPUT_INTERVAL)
     values = np.interp(starts, corners["time"], corners["ballast_mass"])
-    rows = [row for t, u in zip(starts, values) for row in ((t, u), (t + OUTPUT_INTERVAL, u))]
-    return np.array(rows, dtype=[("time", float), ("ballast_mass", float)])
+    others = [(v.name, float(v.start)) for v in model.modelVariables
+              if v.causality == "input" and v.name != "ballast_mass"]
+    rows = [(time, u, *(start for _, start in others))
+            for t, u in zip(starts, values) for time in (t, t + OUTPUT_INTERVAL)]
+    return np.array(rows, dtype=[("time", float), ("ballast_mass", float)] + [(name, float) for name, _ in others])
 
 
 def fly(fmu, interface, schedule):
@@ -59,7 +63,8 @@ its sources.
 ## Reference
 
 `{model.modelName}_ref.csv` is the paper schedule of `{model.modelName}_in.csv` (the ballast command
-`ballast_mass`, kg, held over each {OUTPUT_INTERVAL:g} s step: two rows at each step's time) flown from 0 to
+`ballast_mass`, kg, held over each {OUTPUT_INTERVAL:g} s step: two rows at each step's time; the other
+inputs at their start values) flown from 0 to
 {STOP_TIME:g} s by this FMU through fmpy, {how}, sampled every {OUTPUT_INTERVAL:g} s. The co-simulation and
 model-exchange references agree to 1e-4 m. It was computed with the linux64 binary; the win64 binary
 flies the paper's saw-tooth like it to 1e-9 m (in co-simulation, under Wine, in the repository's
@@ -77,7 +82,7 @@ def write_tree(fmu, out):
     tool, _, version = model.generationTool.partition(" ")
     if not version:
         sys.exit(f"cross_check.py: {fmu} has no version in its generationTool ({model.generationTool!r}): build it with build.sh")
-    schedule = paper_schedule()
+    schedule = paper_schedule(model)
     references = {interface: fly(fmu, interface, schedule) for interface in INTERFACES
                   if getattr(model, "coSimulation" if interface == "cs" else "modelExchange")}
     shutil.rmtree(out, ignore_errors=True)
