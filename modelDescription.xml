@@ -255,6 +255,42 @@
     <!-- 60 --> <ScalarVariable name="stiff_steps" valueReference="59" causality="output" variability="discrete" initial="calculated" description="of the integrator_steps, those taken by the Rosenbrock-W method on stiff stretches (co-simulation)">
       <Real unit="1"/>
     </ScalarVariable>
+    <!-- 61 --> <ScalarVariable name="battery_position" valueReference="60" causality="input" variability="continuous" description="commanded offset of the pitch battery along e1 from battery_x, forward positive; the battery follows it at battery_speed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 62 --> <ScalarVariable name="battery_mass" valueReference="61" causality="parameter" variability="fixed" description="mass of the pitch battery, part of m_h and of the hull's centre of mass and inertia at offset 0 (not in the paper: 0 reproduces it)">
+      <Real unit="kg" min="0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 63 --> <ScalarVariable name="battery_x" valueReference="62" causality="parameter" variability="fixed" description="x of the battery's centre of mass from the CB at offset 0, forward positive">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 64 --> <ScalarVariable name="battery_z" valueReference="63" causality="parameter" variability="fixed" description="z of the battery's centre of mass from the CB, down positive">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 65 --> <ScalarVariable name="battery_speed" valueReference="64" causality="parameter" variability="fixed" description="largest speed at which the battery moves along e1">
+      <Real unit="m/s" min="0" start="0.005"/>
+    </ScalarVariable>
+    <!-- 66 --> <ScalarVariable name="battery_time_constant" valueReference="65" causality="parameter" variability="fixed" description="time constant with which the battery approaches a nearby command (below the speed limit)">
+      <Real unit="s" min="0" start="1.0"/>
+    </ScalarVariable>
+    <!-- 67 --> <ScalarVariable name="surface_z" valueReference="66" causality="parameter" variability="fixed" description="depth z of the sea surface (negative: above the origin); the default -1e9 m puts it out of reach, which is the paper's model with a constant displaced volume">
+      <Real unit="m" start="-1000000000.0"/>
+    </ScalarVariable>
+    <!-- 68 --> <ScalarVariable name="hull_height" valueReference="67" causality="parameter" variability="fixed" description="vertical extent of the hull about the CB over which the displaced volume shrinks to zero at the surface (smooth law, see the README)">
+      <Real unit="m" min="0" start="0.2"/>
+    </ScalarVariable>
+    <!-- 69 --> <ScalarVariable name="battery_offset" valueReference="68" causality="output" variability="continuous" initial="calculated" description="actual offset of the battery along e1 from battery_x (a continuous state)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 70 --> <ScalarVariable name="battery_rate" valueReference="69" causality="output" variability="continuous" initial="calculated" description="battery velocity along e1 relative to the hull">
+      <Real unit="m/s" derivative="69"/>
+    </ScalarVariable>
+    <!-- 71 --> <ScalarVariable name="displaced_volume" valueReference="70" causality="output" variability="continuous" initial="calculated" description="volume of the hull under water: v away from the surface">
+      <Real unit="m3"/>
+    </ScalarVariable>
+    <!-- 72 --> <ScalarVariable name="density_offset" valueReference="71" causality="input" variability="continuous" description="in-situ density of the water around the glider minus rho (a stratified sea, a compressible hull as an equivalent density); 0 is the paper's uniform water">
+      <Real unit="kg/m3" start="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -262,36 +298,40 @@
       <Unknown index="30" dependencies="30" dependenciesKind="constant"/>
       <Unknown index="31" dependencies="31" dependenciesKind="constant"/>
       <Unknown index="32" dependencies="32" dependenciesKind="constant"/>
-      <Unknown index="33" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="34" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="35" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="36" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="37" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="38" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="29 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="29 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="29 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="29 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="29 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="29 32 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="39" dependencies="39" dependenciesKind="constant"/>
       <Unknown index="40" dependencies="29 39" dependenciesKind="dependent dependent"/>
       <Unknown index="41" dependencies="39" dependenciesKind="fixed"/>
-      <Unknown index="42" dependencies="39" dependenciesKind="dependent"/>
+      <Unknown index="42" dependencies="39 69" dependenciesKind="dependent dependent"/>
       <Unknown index="43" dependencies="39" dependenciesKind="dependent"/>
-      <Unknown index="44" dependencies="39" dependenciesKind="fixed"/>
+      <Unknown index="44" dependencies="31 39 72" dependenciesKind="dependent fixed dependent"/>
       <Unknown index="45" dependencies="32 51 52" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="46" dependencies="32 51 52" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="47" dependencies="30 31 32 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent constant"/>
-      <Unknown index="48" dependencies="29 31 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="49" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="50" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="48" dependencies="29 31 32 39 51 52 53 61 69 72" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="29 32 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="29 32 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="58" dependencies="" dependenciesKind=""/>
       <Unknown index="59" dependencies="" dependenciesKind=""/>
       <Unknown index="60" dependencies="" dependenciesKind=""/>
+      <Unknown index="69" dependencies="69" dependenciesKind="constant"/>
+      <Unknown index="70" dependencies="61 69" dependenciesKind="dependent dependent"/>
+      <Unknown index="71" dependencies="31" dependenciesKind="dependent"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="49" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="50" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="35" dependencies="29 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="54" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="55" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="56" dependencies="29 32 39 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="29 32 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="29 32 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="29 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="29 31 32 39 51 52 53 61 69 72" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="29 31 32 39 51 52 53 61 69 72" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="29 32 39 51 52 53 61 69" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="40" dependencies="29 39" dependenciesKind="dependent dependent"/>
+      <Unknown index="70" dependencies="61 69" dependenciesKind="dependent dependent"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="30" dependencies="22"/>
@@ -324,6 +364,9 @@
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
+      <Unknown index="69" dependencies="61"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
     </InitialUnknowns>
   </ModelStructure>
 

@@ -1,6 +1,6 @@
 """The glider as a researcher would write it without our FMU: numpy + scipy.integrate.solve_ivp.
 
-The same equations as fmu_src/glider_physics.c (momentum form of eq. 2.12, forces of eq. 3.4 with
+The same equations as fmu_src/glider/glider_physics.c (momentum form of eq. 2.12, forces of eq. 3.4 with
 the derived weight moment), written independently in Python, with Table 1's parameters taken from
 modelDescription.xml. The benchmark checks that it flies the same trajectory as the FMU.
 """

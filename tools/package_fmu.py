@@ -133,7 +133,14 @@ code, pre {{ background: #f4f4f4; }}
 
 def plot_sawtooth(stage, axes):
     """The paper's schedule flown by the staged FMU itself (its Linux binary, through fmpy)."""
-    schedule = np.genfromtxt(REPO / "harness/data/paper_schedule.csv", delimiter=",", names=True)
+    corners = np.genfromtxt(REPO / "harness/data/paper_schedule.csv", delimiter=",", names=True)
+    others = [v for v in read_model_description(str(stage / "modelDescription.xml")).modelVariables
+              if v.causality == "input" and v.name != "ballast_mass"]  # held at their start values
+    schedule = np.zeros(len(corners), dtype=corners.dtype.descr + [(v.name, float) for v in others])
+    for name in corners.dtype.names:
+        schedule[name] = corners[name]
+    for v in others:
+        schedule[v.name] = float(v.start)
     result = simulate_fmu(str(stage.resolve()), stop_time=2000, output_interval=1, input=schedule,
                           output=["z", "tank_mass"])
     axes.plot(result["time"], result["z"], color="tab:blue")

@@ -72,6 +72,13 @@ static void params_from_values(Model *m) {
     p->added_mass_U = v[VR_added_mass_U];
     p->added_mass_W = v[VR_added_mass_W];
     p->added_inertia_Q = v[VR_added_inertia_Q];
+    p->battery_mass = v[VR_battery_mass];
+    p->battery_x = v[VR_battery_x];
+    p->battery_z = v[VR_battery_z];
+    p->battery_speed = v[VR_battery_speed];
+    p->battery_time_constant = v[VR_battery_time_constant];
+    p->surface_z = v[VR_surface_z];
+    p->hull_height = v[VR_hull_height];
     glider_derive(p);
 }
 
@@ -97,7 +104,12 @@ static double input_at(const Model *m, int j, double t) {
     return value;
 }
 
-static double command_at(const Model *m, double t) { return input_at(m, input_index(VR_ballast_mass), t); }
+/* Every input at time t, as the physics takes them. */
+static GliderInputs inputs_at(const Model *m, double t) {
+    GliderInputs in = {input_at(m, input_index(VR_ballast_mass), t), input_at(m, input_index(VR_battery_position), t),
+                       input_at(m, input_index(VR_density_offset), t)};
+    return in;
+}
 
 static void compute_outputs(Model *m) {
     Core *k = &m->core;
@@ -106,10 +118,10 @@ static void compute_outputs(Model *m) {
     double ds[GLIDER_N_STATES];
     double *v = k->values;
     const double *s = k->state;
-    double command = command_at(m, k->time);
-    glider_evaluate(&m->params, s, command, &pt);
+    GliderInputs in = inputs_at(m, k->time);
+    glider_evaluate(&m->params, s, &in, &pt);
     glider_invariants(&m->params, s, &pt, &inv);
-    glider_derivatives(&m->params, s, command, ds);
+    glider_derivatives(&m->params, s, &in, ds);
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         v[STATE_VRS[i]] = s[i];
         v[DERIVATIVE_VRS[i]] = ds[i];
@@ -122,7 +134,8 @@ static void compute_outputs(Model *m) {
     v[VR_x_CB_tank] = pt.x_CB_tank;
     v[VR_x_CB_CM] = pt.x_CB_CM;
     v[VR_z_CB_CM] = pt.z_CB_CM;
-    v[VR_net_buoyancy] = (m->params.rho * m->params.v - pt.M) * m->params.g;
+    v[VR_net_buoyancy] = (pt.density * m->params.v * pt.displaced_fraction - pt.M) * m->params.g;
+    v[VR_displaced_volume] = m->params.v * pt.displaced_fraction;
     v[VR_momentum_x] = inv.momentum_x;
     v[VR_momentum_z] = inv.momentum_z;
     v[VR_angular_momentum] = inv.angular_momentum;
@@ -133,25 +146,28 @@ static void compute_outputs(Model *m) {
     k->outputs_stale = 0;
 }
 
-/* The initial state: the tank holds the commanded mass, velocities from U0, W0, Q0. */
+/* The initial state: the tank holds the commanded mass, the battery sits at its commanded offset,
+ * velocities from U0, W0, Q0. */
 static void initial_state(Model *m) {
     const double *v = m->core.values;
     params_from_values(m);
-    double command = v[VR_ballast_mass];
-    clamp_command(m->params.tank_capacity, &command);
+    GliderInputs in = {v[VR_ballast_mass], v[VR_battery_position], v[VR_density_offset]};
+    clamp_command(m->params.tank_capacity, &in.ballast_mass);
     glider_state_from_velocities(&m->params, v[VR_x0], v[VR_z0], v[VR_theta0], v[VR_U0], v[VR_W0],
-                                 v[VR_Q0], command, command, m->core.state);
+                                 v[VR_Q0], in.ballast_mass, in.battery_position, &in, m->core.state);
     m->core.outputs_stale = 1;
 }
 
 static void rhs(void *context, const signed char *side, double t, const double *y, double *dydt) {
     const Model *m = (const Model *)context;
-    glider_derivatives_on_branch(&m->params, y, command_at(m, t), side, dydt);
+    GliderInputs in = inputs_at(m, t);
+    glider_derivatives_on_branch(&m->params, y, &in, side, dydt);
 }
 
 static void switching(void *context, double t, const double *y, double *g) {
     const Model *m = (const Model *)context;
-    glider_switching_functions(&m->params, y, command_at(m, t), g);
+    GliderInputs in = inputs_at(m, t);
+    glider_switching_functions(&m->params, y, &in, g);
 }
 
 /* A value the model cannot give at these states (finite states far outside the model's range):
@@ -240,7 +256,11 @@ FmuStatus model_exit_initialization(Model *m, const char *function) {
                     "parameter %g; integrating at %g (set the parameter to loosen it)",
                     function, k->experiment_tolerance, rtol, rtol);
     }
-    ode_init(&k->solver, rtol, rtol);
+    /* The error norm is the RMS over all GLIDER_N_STATES states; the battery offset is the eighth,
+     * with no error while the battery rests. Scaled so, the tolerance keeps meaning the RMS over the
+     * seven states of the paper's model, and the paper's flights do not change. */
+    double rms_share = sqrt((double)(GLIDER_N_STATES - 1) / GLIDER_N_STATES);
+    ode_init(&k->solver, rtol * rms_share, rtol * rms_share);
     initial_state(m);
     log_message(m, FMU_OK, LOG_ALL, "initialized at t = %g s with tolerance %g", k->time, rtol);
     return status;
@@ -271,6 +291,11 @@ FmuStatus model_set(Model *m, const char *function, VariablePhase phase, const u
         if (!isfinite(value[i])) {
             LOG_ERROR_MSG(m, "%s: %s must be a finite number (got %g); the value is not changed", function,
                           info->name, value[i]);
+            return FMU_ERROR;
+        }
+        if (vr[i] == VR_density_offset && !(value[i] > -k->values[VR_rho])) {
+            LOG_ERROR_MSG(m, "%s: density_offset = %g kg/m3 would make the water's density rho + "
+                             "density_offset not positive; the value is not changed", function, value[i]);
             return FMU_ERROR;
         }
         if (vr[i] != VR_ballast_mass && (value[i] < info->min || value[i] > info->max)) {
@@ -400,7 +425,8 @@ void model_get_states(Model *m, int initializing, double x[]) {
 
 FmuStatus model_get_derivatives(Model *m, const char *function, int initializing, double dx[]) {
     if (initializing) initial_state(m);
-    glider_derivatives(&m->params, m->core.state, command_at(m, m->core.time), dx);
+    GliderInputs in = inputs_at(m, m->core.time);
+    glider_derivatives(&m->params, m->core.state, &in, dx);
     for (int i = 0; i < GLIDER_N_STATES; i++) {
         if (!isfinite(dx[i])) return not_finite(m, function, VARIABLES[DERIVATIVE_VRS[i]].name, dx[i]);
     }
