@@ -15,6 +15,7 @@ STAGE=$BUILD/fmu
 # The platforms an FMU is built for, binaries/<folder>:<toolchain of compile_binary>: build_fmu builds
 # for $PLATFORMS. FMI 3.0 names the same two x86_64-linux and x86_64-windows.
 FMI2_PLATFORMS="linux64:linux win64:windows"
+FMI3_PLATFORMS="x86_64-linux:linux x86_64-windows:windows"
 
 command -v "$PYTHON" >/dev/null || { echo "build.sh: $PYTHON not found (install Python 3)" >&2; exit 1; }
 command -v "$CC" >/dev/null || { echo "build.sh: C compiler '$CC' not found (install gcc, or set CC)" >&2; exit 1; }
@@ -22,7 +23,9 @@ command -v "$WIN_CC" >/dev/null || {
     echo "build.sh: the Windows cross compiler '$WIN_CC' is missing: run ./setup.sh (it installs gcc-mingw-w64-x86-64)" >&2; exit 1; }
 FMI_HEADERS=$("$PYTHON" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))' 2>/dev/null) || {
     echo "build.sh: fmpy is not installed for $PYTHON; run: $PYTHON -m pip install -r requirements.txt" >&2; exit 1; }
-[ -f "$FMI_HEADERS/fmi2Functions.h" ] || { echo "build.sh: no fmi2Functions.h in $FMI_HEADERS" >&2; exit 1; }
+for header in fmi2Functions.h fmi3Functions.h; do
+    [ -f "$FMI_HEADERS/$header" ] || { echo "build.sh: no $header in $FMI_HEADERS" >&2; exit 1; }
+done
 
 # One timestamp for all the build writes (generationDateAndTime, the zip entries): the last commit's,
 # so that two builds of one commit are the same bytes.
@@ -53,13 +56,21 @@ library_suffix() { case $1 in linux) echo so ;; windows) echo dll ;; esac; }
 
 # build_fmu NAME MODEL_DESCRIPTION STAGE PICTURE SOURCE...: compile for every platform, add what hosts
 # show (tools/package_fmu.py: stamped modelDescription.xml, documentation/index.html with the README
-# sections README_SECTIONS, model.png of PICTURE) and package build/NAME.fmu
+# sections README_SECTIONS, model.png of PICTURE) and package $FMU_DIR/NAME.fmu. FMI_VERSION 3 makes
+# the FMI 3.0 modelDescription.xml and sources/buildDescription.xml from the FMI 2.0 one.
 build_fmu() {
     local name=$1 description=$2 stage=$3 picture=$4
     shift 4
     rm -rf "$stage"
     mkdir -p "$stage/sources"
-    cp "$description" "$stage/modelDescription.xml"
+    if [ "${FMI_VERSION:-2}" = 3 ]; then
+        local files=() source
+        for source in "$@"; do case $source in *.c) files+=("$(basename "$source")") ;; esac; done
+        "$PYTHON" fmu_src/generate_fmi3.py "$description" "$stage/modelDescription.xml" \
+            "$stage/sources/buildDescription.xml" "${files[@]}"
+    else
+        cp "$description" "$stage/modelDescription.xml"
+    fi
     # The C variable table is generated from modelDescription.xml, never written by hand.
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"
@@ -74,8 +85,9 @@ build_fmu() {
         case $heading in --*) sections+=("$heading") ;; *) sections+=(--section "$heading") ;; esac
     done
     "$PYTHON" tools/package_fmu.py "$stage" --picture "$picture" "${sections[@]}"
-    zip_folder "$stage" "$BUILD/$name.fmu"
-    echo "built $BUILD/$name.fmu"
+    mkdir -p "${FMU_DIR:-$BUILD}"
+    zip_folder "$stage" "${FMU_DIR:-$BUILD}/$name.fmu"
+    echo "built ${FMU_DIR:-$BUILD}/$name.fmu"
 }
 
 zip_folder() {
@@ -105,6 +117,16 @@ build_fmu "$MODEL" modelDescription.xml "$STAGE" sawtooth fmu_src/glider/*.c fmu
 README_SECTIONS=("The glider in a system of FMUs")
 build_fmu BallastController fmu_src/controller/modelDescription.xml "$BUILD/controller_fmu" controller \
     fmu_src/controller/*.c "${COMMON[@]}" fmu_src/common/fmi2_layer.c
+
+# The same models behind the FMI 3.0 layer: build/fmi3/Glider.fmu and build/fmi3/BallastController.fmu.
+PLATFORMS=$FMI3_PLATFORMS FMI_VERSION=3 FMU_DIR=$BUILD/fmi3
+README_SECTIONS=(--intro "The model, and every choice the paper left open" "FMI 3.0")
+build_fmu "$MODEL" modelDescription.xml "$BUILD/fmi3/fmu" sawtooth fmu_src/glider/*.c fmu_src/glider/*.h \
+    "${COMMON[@]}" fmu_src/common/fmi3_layer.c
+README_SECTIONS=("The glider in a system of FMUs" "FMI 3.0")
+build_fmu BallastController fmu_src/controller/modelDescription.xml "$BUILD/fmi3/controller_fmu" controller \
+    fmu_src/controller/*.c "${COMMON[@]}" fmu_src/common/fmi3_layer.c
+unset FMI_VERSION FMU_DIR
 
 # The mission as a system of the two FMUs (SSP 1.0): the structure is systems/SystemStructure.ssd.
 rm -rf "$BUILD/ssp"

@@ -22,6 +22,8 @@ import math
 import sys
 import xml.etree.ElementTree as ET
 
+import generate_fmi3
+
 CAUSALITIES = ("parameter", "calculatedParameter", "input", "output", "local", "independent")
 VARIABILITIES = ("constant", "fixed", "tunable", "discrete", "continuous")
 
@@ -242,6 +244,9 @@ def generate(model_description_path):
     out.append(f"#define MODEL_CAN_INTERPOLATE_INPUTS {flag(cs, 'canInterpolateInputs')}")
     out.append(f"#define N_MODEL_INPUTS {len(input_vrs)}")
     out.append(f"#define MODEL_INPUT_VRS {{{', '.join(map(str, input_vrs))}}}")
+    out.append("/* The value references FMI 3.0 adds (generate_fmi3.py): time, and each input's rate. */")
+    out.append(f"#define FMI3_TIME_VR {generate_fmi3.TIME_VR}u")
+    out.append(f"#define FMI3_RATE_VR_OFFSET {generate_fmi3.RATE_VR_OFFSET}u")
     out.append("")
     out.append("enum ValueReference {")
     for r in rows:
