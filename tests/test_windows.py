@@ -14,11 +14,14 @@ import pytest
 
 from conftest import FMI_HEADERS, REPO
 from test_conformance import CASES
+from test_fmi3 import CASES as FMI3_CASES
 
 WIN_CC = "x86_64-w64-mingw32-gcc"
 OBJDUMP = "x86_64-w64-mingw32-objdump"
 GLIDER = REPO / "build" / "fmu"
 CONTROLLER = REPO / "build" / "controller_fmu"
+GLIDER3 = REPO / "build" / "fmi3" / "fmu"
+CONTROLLER3 = REPO / "build" / "fmi3" / "controller_fmu"
 # What every Windows process has: the kernel and the C runtime (msvcrt, or the UCRT's api sets).
 SYSTEM_DLLS = re.compile(r"(kernel32|msvcrt|ucrtbase|api-ms-win-crt-[a-z0-9-]+)\.dll", re.IGNORECASE)
 
@@ -70,6 +73,7 @@ def drivers(fmu, tmp_path_factory):
                                     folder / "controller_check.exe"),
         # clock_gettime comes from winpthread, linked statically into the driver (never into the FMU).
         "bench": cross_compile(REPO / "bench/c_driver.c", GLIDER / "sources", folder / "c_driver.exe", ["-lpthread"]),
+        "fmi3": cross_compile(REPO / "tests/c/fmi3_conformance.c", GLIDER3 / "sources", folder / "fmi3_conformance.exe"),
     }
 
 
@@ -100,6 +104,23 @@ def test_the_dll_imports_only_windows_system_dlls_and_exports_what_the_linux_lib
     assert imports and all(SYSTEM_DLLS.fullmatch(dll) for dll in imports), imports  # no libgcc, no winpthread
     assert exports and all(symbol.startswith("fmi2") for symbol in exports), exports
     assert sorted(exports) == linux_exports(stage / "binaries" / "linux64" / f"{name}.so")
+
+
+@pytest.mark.parametrize("stage, name", [(GLIDER3, "Glider"), (CONTROLLER3, "BallastController")])
+def test_the_fmi3_dll_imports_only_windows_system_dlls_and_exports_what_the_linux_library_does(fmu, stage, name):
+    imports, exports = pe_tables(stage / "binaries" / "x86_64-windows" / f"{name}.dll")
+    assert imports and all(SYSTEM_DLLS.fullmatch(dll) for dll in imports), imports
+    assert exports and all(symbol.startswith("fmi3") for symbol in exports), exports
+    assert sorted(exports) == linux_exports(stage / "binaries" / "x86_64-linux" / f"{name}.so")
+
+
+def test_the_fmi3_conformance_driver_passes_every_case_under_wine(wine, drivers):
+    result = wine(drivers["fmi3"], windows_path(GLIDER3 / "binaries/x86_64-windows/Glider.dll"),
+                  windows_path(GLIDER / "binaries/win64/Glider.dll"))
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    for case in FMI3_CASES:
+        assert f"PASS {case}\n" in result.stdout, case
+    assert f"{len(FMI3_CASES)} passed, 0 failed" in result.stdout
 
 
 def test_the_conformance_driver_passes_every_case_under_wine(wine, drivers):

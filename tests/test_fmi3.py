@@ -1,0 +1,184 @@
+"""The FMI 3.0 FMUs (build/fmi3/): validated by fmpy, flown by fmpy through both interfaces against the
+FMI 2.0 glider, compiled by fmpy from their sources/buildDescription.xml, and held by the C driver
+tests/c/fmi3_conformance.c (its own state machine, FMI 3.0's own misuse, the FMI 2.0 refusals and
+flights beside it), plainly, under AddressSanitizer + UBSan and under valgrind."""
+
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import FMI_HEADERS, REPO
+from test_conformance import SANITIZE, run
+
+FMI3 = REPO / "build" / "fmi3"
+GLIDER3 = FMI3 / "fmu"
+SO3 = GLIDER3 / "binaries" / "x86_64-linux" / "Glider.so"
+SO2 = REPO / "build" / "fmu" / "binaries" / "linux64" / "Glider.so"
+DRIVER = REPO / "tests" / "c" / "fmi3_conformance.c"
+CASES = [
+    "null_instance", "instantiate_rejects_bad_arguments", "state_machine", "array_sizes_and_value_references",
+    "same_refusals_as_fmi2", "saw_tooth_equals_fmi2", "input_rates_equal_fmi2_input_derivatives",
+    "discard_and_rollback", "model_exchange", "logging_categories", "random_call_sequences",
+]
+PROBES = ["x", "z", "theta", "tank_mass"]
+
+
+def compile_driver(output, extra=()):
+    subprocess.run(["cc", "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror", *extra, "-I", FMI_HEADERS,
+                    "-I", str(GLIDER3 / "sources"), str(DRIVER), "-o", str(output), "-ldl", "-lpthread", "-lm"],
+                   check=True)
+    return output
+
+
+@pytest.fixture(scope="module")
+def driver(fmu, tmp_path_factory):
+    return compile_driver(tmp_path_factory.mktemp("fmi3_driver") / "fmi3_conformance")
+
+
+@pytest.fixture(scope="module")
+def schedule():
+    corners = np.genfromtxt(REPO / "harness/data/paper_schedule.csv", delimiter=",", names=True)
+    return corners
+
+
+@pytest.mark.parametrize("name", ["Glider", "BallastController"])
+def test_fmpy_validates_the_fmi3_fmu(fmu, name):
+    path = FMI3 / f"{name}.fmu"
+    assert validate_fmu(str(path)) == []
+    model = read_model_description(str(path))
+    assert model.fmiVersion == "3.0"
+    with zipfile.ZipFile(path) as z:
+        names = set(z.namelist())
+    assert {f"binaries/x86_64-linux/{name}.so", f"binaries/x86_64-windows/{name}.dll",
+            "sources/buildDescription.xml", "documentation/index.html", "model.png"} <= names
+
+
+def test_the_fmi3_variables_are_the_fmi2_ones_plus_time_and_the_input_rates(fmu):
+    two = {v.name: v for v in read_model_description(str(REPO / "build" / "Glider.fmu")).modelVariables}
+    three = {v.name: v for v in read_model_description(str(FMI3 / "Glider.fmu")).modelVariables}
+    inputs = [name for name, v in two.items() if v.causality == "input"]
+    assert len(inputs) >= 3 and set(three) == set(two) | {"time"} | {f"{name}_rate" for name in inputs}
+    for name, v in two.items():
+        w = three[name]
+        assert w.type == "Float64" and (w.valueReference, w.causality, w.variability, w.unit, w.start) == (
+            v.valueReference, v.causality, v.variability, v.unit, v.start), name
+    for name in inputs:
+        rate = three[f"{name}_rate"]
+        assert rate.causality == "input" and rate.derivative is three[name] and float(rate.start) == 0.0
+    assert three["time"].causality == "independent"
+    model = read_model_description(str(FMI3 / "Glider.fmu"))
+    cs, me = model.coSimulation, model.modelExchange
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate and cs.canHandleVariableCommunicationStepSize
+    assert me.canGetAndSetFMUstate and me.canSerializeFMUstate
+
+
+def test_fmi3_co_simulation_flies_the_fmi2_flight(fmu, schedule):
+    flights = [simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=2000, output_interval=1, input=schedule,
+                            output=PROBES) for path in (REPO / "build" / "Glider.fmu", FMI3 / "Glider.fmu")]
+    assert np.ptp(flights[0]["z"]) > 20
+    for name in PROBES:
+        np.testing.assert_allclose(flights[1][name], flights[0][name], rtol=0, atol=1e-12)
+
+
+def test_fmi3_model_exchange_flies_the_fmi2_flight_within_the_solver_tolerance(fmu, schedule):
+    flights = [simulate_fmu(str(path), fmi_type="ModelExchange", stop_time=2000, output_interval=1, input=schedule,
+                            relative_tolerance=1e-8, output=PROBES)
+               for path in (REPO / "build" / "Glider.fmu", FMI3 / "Glider.fmu")]
+    assert np.ptp(flights[0]["z"]) > 20
+    for name in PROBES:
+        np.testing.assert_allclose(flights[1][name], flights[0][name], rtol=0, atol=1e-6)
+
+
+def test_the_fmi3_controller_commands_what_the_fmi2_one_does(fmu):
+    depth = np.array([(t, 50 * np.sin(np.pi * t / 300) ** 2) for t in range(0, 1201, 10)],
+                     dtype=[("time", float), ("depth", float)])
+    runs = [simulate_fmu(str(path), stop_time=1200, output_interval=10, input=depth,
+                         output=["ballast_command", "cycles_completed"])
+            for path in (REPO / "build" / "BallastController.fmu", FMI3 / "BallastController.fmu")]
+    assert len(set(runs[0]["ballast_command"])) == 2  # it inflects
+    for name in ("ballast_command", "cycles_completed"):
+        np.testing.assert_array_equal(runs[1][name], runs[0][name])
+
+
+def test_fmpy_compiles_the_fmi3_glider_from_its_build_description(fmu, tmp_path):
+    from fmpy.build import build_platform_binary
+    folder = tmp_path / "Glider"
+    with zipfile.ZipFile(FMI3 / "Glider.fmu") as z:
+        z.extractall(folder)
+    shutil.rmtree(folder / "binaries")
+    (tmp_path / "cmake").mkdir()
+    build_platform_binary(folder.resolve(), build_dir=(tmp_path / "cmake").resolve())
+    assert (folder / "binaries" / "x86_64-linux" / "Glider.so").exists()
+    rebuilt = simulate_fmu(str(folder), stop_time=100, output=["z"])
+    packaged = simulate_fmu(str(FMI3 / "Glider.fmu"), stop_time=100, output=["z"])
+    np.testing.assert_allclose(rebuilt["z"], packaged["z"], rtol=0, atol=1e-9)
+
+
+def test_the_fmi3_driver_knows_every_case(driver):
+    assert run([driver, SO3, SO2, "list"]).stdout.split() == CASES
+
+
+def test_every_fmi3_conformance_case_passes(driver):
+    result = run([driver, SO3, SO2])
+    assert result.returncode == 0, result.stdout + result.stderr
+    for case in CASES:
+        assert f"PASS {case}\n" in result.stdout, result.stdout
+    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+
+
+def test_fmi3_conformance_under_address_and_undefined_behaviour_sanitizers(fmu, tmp_path):
+    libraries = []
+    for stage, name in ((GLIDER3, "Glider3"), (REPO / "build" / "fmu", "Glider2")):
+        library = tmp_path / f"{name}_asan.so"
+        sources = sorted((stage / "sources").glob("*.c"))
+        subprocess.run(["cc", "-std=c99", *SANITIZE, "-fPIC", "-shared", "-I", FMI_HEADERS, "-I",
+                        str(stage / "sources"), *map(str, sources), "-o", str(library), "-lm"], check=True)
+        libraries.append(library)
+    driver = compile_driver(tmp_path / "fmi3_conformance_asan", SANITIZE)
+    result = run([driver, *libraries], env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
+                                            "UBSAN_OPTIONS": "print_stacktrace=1"})
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+    assert "runtime error" not in result.stderr and "AddressSanitizer" not in result.stderr
+
+
+def test_fmi3_conformance_under_valgrind_memcheck_on_the_packaged_binaries(driver):
+    result = run(["valgrind", "--quiet", "--leak-check=full", "--show-leak-kinds=definite,indirect,possible",
+                  "--errors-for-leak-kinds=definite,indirect,possible", "--error-exitcode=99", driver, SO3, SO2],
+                 env={"RANDOM_CALLS": "3000"})
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert f"{len(CASES)} passed, 0 failed" in result.stdout
+
+
+def test_the_fmi3_model_structure_is_the_fmi2_one_by_value_reference(fmu):
+    """Outputs, state derivatives and initial unknowns, with the same dependencies and kinds; each rate
+    input added wherever its input is a dependency."""
+    two = ET.parse(REPO / "modelDescription.xml").getroot()
+    three = ET.parse(GLIDER3 / "modelDescription.xml").getroot()
+    vr = {i + 1: int(sv.get("valueReference")) for i, sv in enumerate(two.find("ModelVariables"))}
+    inputs = {int(sv.get("valueReference")) for sv in two.find("ModelVariables") if sv.get("causality") == "input"}
+    for section, tag in (("Outputs", "Output"), ("Derivatives", "ContinuousStateDerivative"),
+                         ("InitialUnknowns", "InitialUnknown")):
+        expected = []
+        for u in two.find("ModelStructure").find(section):
+            deps = u.get("dependencies")
+            kinds = u.get("dependenciesKind")
+            known = None if deps is None else [vr[int(i)] for i in deps.split()]
+            if known is not None:
+                known = {k: kind for k, kind in zip(known, kinds.split() if kinds is not None else [None] * len(known))}
+                known.update({2000 + k: known[k] and "dependent" for k in list(known) if k in inputs})
+            expected.append((vr[int(u.get("index"))], known))
+        got = []
+        for u in three.find("ModelStructure").findall(tag):
+            deps, kinds = u.get("dependencies"), u.get("dependenciesKind")
+            known = None if deps is None else dict(zip(map(int, deps.split()),
+                                                       kinds.split() if kinds is not None else [None] * 99))
+            got.append((int(u.get("valueReference")), known))
+        assert got == expected, section
+    assert any(2000 + k in (known or {}) for k in inputs for _, known in got)
