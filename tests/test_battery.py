@@ -117,3 +117,52 @@ def test_battery_follows_its_command_at_its_speed_and_ramps_given_as_input_deriv
         r = fly(constant(2.2), 100, h, params, fmu, battery=Ramp(0.001))
         late = r["time"] >= 60
         np.testing.assert_allclose(r["battery_offset"][late], 0.001 * (r["time"][late] - 2.0), rtol=0, atol=1e-9)
+
+
+def fly_battery_trapezoid(fmu, tolerance, stop_time=300.0):
+    """A dive at constant ballast while the battery is commanded along a trapezoid whose 2 s ramps
+    (0.01 m/s) saturate battery_speed (0.005 m/s): the command set at each 1 s point with its slope as
+    input derivative, as a master gives a ramp. Returns x and z at every second."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    corners = np.array([(0, 0.0), (40, 0.0), (42, 0.02), (120, 0.02), (124, -0.02), (200, -0.02), (202, 0.0),
+                        (stop_time, 0.0)])
+    folder = extract(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier)
+    slave.instantiate()
+    slave.setReal([vr[n] for n in ("battery_mass", "battery_x", "tolerance")], [9.0, 0.1, tolerance])
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    track = []
+    for t in np.arange(0.0, stop_time):
+        command = np.interp(t, corners[:, 0], corners[:, 1])
+        k = np.searchsorted(corners[:, 0], t, side="right") - 1  # the segment [t, t + 1] lies in
+        slope = (corners[k + 1, 1] - corners[k, 1]) / (corners[k + 1, 0] - corners[k, 0])
+        slave.setReal([vr["battery_position"]], [command])
+        slave.setRealInputDerivatives([vr["battery_position"]], [1], [slope])
+        assert slave.doStep(currentCommunicationPoint=t, communicationStepSize=1.0) is None
+        track.append(slave.getReal([vr["x"], vr["z"], vr["battery_rate"]]))
+    slave.terminate()
+    slave.freeInstance()
+    return np.array(track)
+
+
+def test_the_battery_speed_limit_is_landed_on_so_the_error_is_proportional_to_the_tolerance(fmu):
+    """The battery's clamp has kinks like the pump's; the integrator lands on them (switching
+    functions 3 and 4), so the position error falls in proportion to the tolerance (tol^0.4 if it
+    stepped across them). Reference: the same FMU at 1e-12, itself converged."""
+    reference = fly_battery_trapezoid(fmu, 1e-12)
+    assert np.max(np.abs(reference[:, 2])) == 0.005  # the limit was reached
+    assert np.max(np.abs(fly_battery_trapezoid(fmu, 1e-11)[:, :2] - reference[:, :2])) < 1e-9
+    tolerances = np.array([1e-5, 1e-6, 1e-7, 1e-8])
+    errors = np.array([np.max(np.abs(fly_battery_trapezoid(fmu, tol)[:, :2] - reference[:, :2]))
+                       for tol in tolerances])
+    # measured: 1.2e-5, 1.7e-7, 1.2e-8, 6.3e-10 m (slope 1.4); stepping across the kinks gives a slope
+    # near 0.4 and tens of tolerances at 1e-6
+    slope = np.polyfit(np.log10(tolerances), np.log10(errors), 1)[0]
+    assert slope > 0.8, (slope, errors)
+    assert np.all(errors < 5 * tolerances), errors
+    assert errors[1] < 1e-6, errors
