@@ -113,10 +113,10 @@
       <Real unit="kg/m3" min="0" start="1023.6"/>
     </ScalarVariable>
     <!-- 14 --> <ScalarVariable name="K_D0" valueReference="13" causality="parameter" variability="fixed" description="drag coefficient at zero angle of attack (Table 1)">
-      <Real unit="kg/m" start="7.19"/>
+      <Real unit="kg/m" min="0" start="7.19"/>
     </ScalarVariable>
     <!-- 15 --> <ScalarVariable name="K_D" valueReference="14" causality="parameter" variability="fixed" description="drag coefficient of the square of the angle of attack (Table 1)">
-      <Real unit="kg/(m.rad2)" start="386.29"/>
+      <Real unit="kg/(m.rad2)" min="0" start="386.29"/>
     </ScalarVariable>
     <!-- 16 --> <ScalarVariable name="K_alpha" valueReference="15" causality="parameter" variability="fixed" description="lift coefficient of the angle of attack (Table 1)">
       <Real unit="kg/(m.rad)" start="440.99"/>
@@ -140,7 +140,7 @@
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- 23 --> <ScalarVariable name="z0" valueReference="22" causality="parameter" variability="fixed" description="initial z (depth) of the CB">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="0" start="0.0"/>
     </ScalarVariable>
     <!-- 24 --> <ScalarVariable name="theta0" valueReference="23" causality="parameter" variability="fixed" description="initial pitch, nose up positive (Section 4: pi/8)">
       <Real unit="rad" start="0.39269908169872414"/>

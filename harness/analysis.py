@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from .errors import HarnessError
 from .fmu import parameter_defaults
 from .trim import steady_glide
 
@@ -43,6 +44,20 @@ def steady_indices(results, first, last):
     return first + keep
 
 
+def wrap_angle(angle):
+    """The angle in [-pi, pi): pitch and glide-path angle are compared and printed modulo 2 pi."""
+    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi if np.ndim(angle) else (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+def _angle_stats(values):
+    """Statistics of an angle about its own (wrapped) mean, so that a glide across +-pi is not split."""
+    centre = float(wrap_angle(values[0]))
+    around = wrap_angle(np.asarray(values) - values[0]) + centre
+    stats = _stats(around)
+    shift = float(wrap_angle(stats["mean"])) - stats["mean"]
+    return {k: (v + shift if k != "std" else v) for k, v in stats.items()}
+
+
 def _stats(values):
     return dict(mean=float(np.mean(values)), std=float(np.std(values)),
                 min=float(np.min(values)), max=float(np.max(values)))
@@ -66,16 +81,17 @@ def summarize_glides(results, params=None):
                 start=float(t[steady[0]]), end=float(t[steady[-1]]),
                 ballast_mass=float(np.mean(results["tank_mass"][steady])),
                 speed=_stats(results["speed"][steady]),
-                glide_path_angle=_stats(results["glide_path_angle"][steady]),
-                theta=_stats(results["theta"][steady]),
-                alpha=_stats(results["alpha"][steady]))
+                glide_path_angle=_angle_stats(results["glide_path_angle"][steady]),
+                theta=_angle_stats(results["theta"][steady]),
+                alpha=_angle_stats(results["alpha"][steady]))
             try:
                 trim = steady_glide(entry["steady"]["ballast_mass"], params)
                 entry["trim"] = trim.as_dict()
                 entry["trim_difference"] = {
-                    name: entry["steady"][name]["mean"] - getattr(trim, name)
+                    name: float(wrap_angle(entry["steady"][name]["mean"] - getattr(trim, name))) if name != "speed"
+                    else entry["steady"][name]["mean"] - getattr(trim, name)
                     for name in ("speed", "glide_path_angle", "theta", "alpha")}
-            except ValueError as error:
+            except HarnessError as error:
                 entry["trim"] = dict(error=str(error))
         summary.append(entry)
     return summary

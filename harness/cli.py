@@ -1,19 +1,46 @@
-"""Command line: python -m harness {fly,check,trim,golden} ..."""
+"""Command line: python -m harness {fly,check,trim,sweep,golden} ...
+
+Every subcommand runs inside one error boundary (main): a known failure (harness.errors) becomes one
+line on stderr, exit 2 for a usage error (nothing was run) and 1 for failed work; an interrupt exits
+130; a closed stdout (`| head`) ends quietly; anything unexpected is still one line, naming the error
+(HARNESS_DEBUG=1 shows the traceback).
+
+Adding a subcommand (e.g. `replay` or `calibrate`, or a shared option such as `--params FILE`): in its own
+module, call
+
+    from harness.cli import Subcommand, register
+    register(Subcommand(name="replay", help="...", arguments=add_options, run=run,
+                        output=lambda args: REPO / "out" / "replay"))
+
+and add the module's name to SUBCOMMAND_MODULES. `arguments(parser)` adds the options (use the argparse
+types below, and harness.validate for parameters and work limits, so that the checks are the ones every
+command shares); `run(args)` does the work and returns the exit status, raising harness.errors for what
+goes wrong. With `output` set, the subcommand gets `--output-dir` (default output(args)), the folder is
+checked before run() starts, and run() writes into `args.output` (a temporary folder): it replaces the
+target only if run() returns, so a failure leaves the old folder as it was (harness.output).
+"""
 
 import argparse
+import importlib
 import json
 import math
+import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable, Optional
 
 from . import analysis, checks, results as results_io
-from .fmu import DEFAULT_FMU, REPO, parameter_defaults
+from .errors import FlightError, HarnessError, UsageError
+from .fmu import DEFAULT_FMU, REPO, glider_model_description, parameter_defaults, require_fmu
+from .output import OutputFolder, folder_argument, write_error
 from .schedules import CsvSchedule, DepthSchedule, PaperSchedule
-from .simulate import FlightError, fly
-from .trim import steady_glide
+from .simulate import fly
+from .validate import MAX_STEPS, MAX_STEPS_ENV, check_command, check_parameter, check_work, max_steps
 
 GOLDEN = REPO / "tests" / "data" / "golden_paper.csv"
 DEPTH_STOP_CAP = 20000.0  # s: the depth mission ends when its cycles are done, or here
+SUBCOMMAND_MODULES = ()  # modules that register further subcommands when imported
 
 DESCRIPTION = """\
 Fly the glider FMU through a ballast schedule, summarize and plot the flight, and check it.
@@ -27,28 +54,73 @@ Scenarios:
          every communication step and sets the ballast input.
   csv    your own schedule, --schedule-csv FILE with the header 'time,ballast_mass'
          (linear between rows, two rows at one time make a step, held after the last row).
+
+The flight does not depend on --step: the schedule's corners are communication points too.
 """
 
+# Flight options and their defaults; which scenario each belongs to (None: every scenario).
+FLIGHT_DEFAULTS = dict(schedule_csv=None, stop_time=None, step=1.0, fmu=DEFAULT_FMU, max_steps=None,
+                       dive_hold=PaperSchedule.dive_hold, climb_hold=PaperSchedule.climb_hold,
+                       ramp=PaperSchedule.ramp, target_depth=30.0, surface_depth=5.0, cycles=3)
+SCENARIO_OPTIONS = dict(dive_hold="paper", climb_hold="paper", ramp="paper", target_depth="depth",
+                        surface_depth="depth", cycles="depth", schedule_csv="csv")
 
-class UsageError(Exception):
-    pass
+
+@dataclass
+class Subcommand:
+    name: str
+    help: str
+    arguments: Callable  # arguments(parser): add the options
+    run: Callable        # run(args) -> exit status
+    output: Optional[Callable] = None  # output(args) -> default folder; None: the command writes no folder
+    description: Optional[str] = None
 
 
-def parse_param(text):
+SUBCOMMANDS = {}
+
+
+def register(command):
+    SUBCOMMANDS[command.name] = command
+    return command
+
+
+# ---- argparse types: one place for what a number on the command line may be
+
+def _number(kind, test, what):
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if not (math.isfinite(value) and test(value)):
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+        return value
+    return parse
+
+
+positive_float = _number(float, lambda v: v > 0, "a positive number")
+non_negative_float = _number(float, lambda v: v >= 0, "a non-negative number")
+finite_float = _number(float, lambda v: True, "a finite number")
+positive_int = _number(int, lambda v: v >= 1, "a positive whole number")
+non_negative_int = _number(int, lambda v: v >= 0, "a non-negative whole number")
+
+
+def parse_param(text, md=None):
     name, sep, value = text.partition("=")
     name = name.strip()
     if not sep or not name:
         raise UsageError(f"--param expects NAME=VALUE, got {text!r}")
-    defaults = parameter_defaults()
-    if name not in defaults:
-        raise UsageError(f"unknown parameter {name!r}; the FMU's parameters are: {', '.join(defaults)}")
-    try:
-        number = float(value)
-    except ValueError:
-        raise UsageError(f"--param {name}: {value!r} is not a number") from None
-    if not math.isfinite(number):
-        raise UsageError(f"--param {name}: the value must be finite, got {value!r}")
-    return name, number
+    return name, check_parameter(name, value, md)
+
+
+def parse_params(texts, md=None):
+    params = {}
+    for text in texts:
+        name, value = parse_param(text, md)
+        if name in params:
+            raise UsageError(f"--param {name} is given twice")
+        params[name] = value
+    return params
 
 
 def add_flight_options(p):
@@ -56,76 +128,107 @@ def add_flight_options(p):
                    help="which mission to fly (default paper, or csv when --schedule-csv is given)")
     p.add_argument("--schedule-csv", type=Path, help="a ballast schedule of your own (time,ballast_mass)")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
-                   help="override an FMU parameter (repeatable), e.g. --param K_D0=8")
-    p.add_argument("--stop-time", type=float, help="s (paper: 2000; depth: a cap of 20000, the mission ends "
-                                                    "when its cycles are done; csv: the last time in the file)")
-    p.add_argument("--step", type=float, default=1.0, help="communication step, s (default 1)")
-    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help="the FMU to fly (default build/Glider.fmu)")
+                   help="override an FMU parameter (repeatable), e.g. --param K_D0=8; its bounds are "
+                        "modelDescription.xml's")
+    p.add_argument("--stop-time", type=positive_float, help="s (paper: 2000; depth: a cap of 20000, the mission "
+                                                             "ends when its cycles are done; csv: the last time "
+                                                             "in the file)")
+    p.add_argument("--step", type=positive_float, help="communication step, s (default 1)")
+    p.add_argument("--max-steps", type=positive_int, help=f"most communication steps a flight may take (default "
+                                                          f"{MAX_STEPS:,}, or ${MAX_STEPS_ENV})")
+    p.add_argument("--fmu", type=Path, help="the FMU to fly (default build/Glider.fmu)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar for long flights")
     g = p.add_argument_group("paper schedule")
-    g.add_argument("--dive-hold", type=float, default=PaperSchedule.dive_hold, help="s at 2.2 kg (default 140)")
-    g.add_argument("--climb-hold", type=float, default=PaperSchedule.climb_hold, help="s at 0.56 kg (default 260)")
-    g.add_argument("--ramp", type=float, default=PaperSchedule.ramp, help="s per ramp (default 50)")
+    g.add_argument("--dive-hold", type=non_negative_float, help="s at 2.2 kg (default 140)")
+    g.add_argument("--climb-hold", type=non_negative_float, help="s at 0.56 kg (default 260)")
+    g.add_argument("--ramp", type=non_negative_float, help="s per ramp (default 50)")
     g = p.add_argument_group("depth mission")
-    g.add_argument("--target-depth", type=float, default=30.0, help="m, where the dive inflects (default 30)")
-    g.add_argument("--surface-depth", type=float, default=5.0, help="m, where the climb inflects (default 5)")
-    g.add_argument("--cycles", type=int, default=3, help="dive-climb cycles (default 3)")
+    g.add_argument("--target-depth", type=finite_float, help="m, where the dive inflects (default 30)")
+    g.add_argument("--surface-depth", type=finite_float, help="m, where the climb inflects (default 5; the sea "
+                                                               "surface is 0)")
+    g.add_argument("--cycles", type=positive_int, help="dive-climb cycles (default 3)")
+
+
+def _option(name):
+    return "--" + name.replace("_", "-")
+
+
+def given_flight_options(args):
+    """The flight options given on the command line (their defaults are None)."""
+    given = [n for n in FLIGHT_DEFAULTS if getattr(args, n, None) is not None]
+    given += [n for n in ("scenario",) if args.scenario is not None]
+    given += ["param"] if args.param else []
+    return given
 
 
 def mission(args):
     """Validate the flight options; returns a dict that describes the flight and a schedule factory."""
-    params = dict(parse_param(text) for text in args.param)
     scenario = args.scenario or ("csv" if args.schedule_csv else "paper")
-    if scenario == "csv" and not args.schedule_csv:
+    for name, belongs in SCENARIO_OPTIONS.items():
+        if getattr(args, name) is not None and belongs != scenario:
+            if name == "schedule_csv":
+                raise UsageError(f"--schedule-csv goes with --scenario csv, not {scenario}")
+            raise UsageError(f"{_option(name)} belongs to the {belongs} scenario and does nothing in the {scenario} "
+                             f"scenario: drop it, or give --scenario {belongs}")
+    o = {n: (getattr(args, n) if getattr(args, n) is not None else d) for n, d in FLIGHT_DEFAULTS.items()}
+    if scenario == "csv" and not o["schedule_csv"]:
         raise UsageError("--scenario csv needs --schedule-csv FILE")
-    if args.schedule_csv and scenario != "csv":
-        raise UsageError(f"--schedule-csv goes with --scenario csv, not {scenario}")
-    if not (math.isfinite(args.step) and args.step > 0):
-        raise UsageError(f"--step must be a positive number of seconds, got {args.step}")
+    fmu = require_fmu(o["fmu"])
+    md = glider_model_description(str(fmu), fmu.stat().st_mtime_ns)
+    params = parse_params(args.param, md)
     capacity = params.get("tank_capacity", parameter_defaults()["tank_capacity"])
     if scenario == "paper":
-        for name in ("dive_hold", "climb_hold", "ramp"):
-            value = getattr(args, name)
-            if not (math.isfinite(value) and value >= 0):
-                raise UsageError(f"--{name.replace('_', '-')} must be a non-negative number of seconds")
-        schedule = PaperSchedule(dive_hold=args.dive_hold, climb_hold=args.climb_hold, ramp=args.ramp)
+        schedule = PaperSchedule(dive_hold=o["dive_hold"], climb_hold=o["climb_hold"], ramp=o["ramp"])
         if schedule.period <= 0:
-            raise UsageError("the paper schedule needs a positive period")
+            raise UsageError("the paper schedule needs a positive period (--dive-hold, --climb-hold, --ramp)")
+        for mass in (schedule.heavy, schedule.light):
+            check_command(mass, capacity, " of the paper schedule")
         factory = lambda: schedule  # noqa: E731
         stop_time = 2000.0
     elif scenario == "depth":
         try:
-            DepthSchedule(args.target_depth, args.surface_depth, args.cycles)
+            DepthSchedule(o["target_depth"], o["surface_depth"], o["cycles"])
         except ValueError as error:
             raise UsageError(str(error)) from None
-        factory = lambda: DepthSchedule(args.target_depth, args.surface_depth, args.cycles)  # noqa: E731
+        for mass in (DepthSchedule().heavy, DepthSchedule().light):
+            check_command(mass, capacity, " of the depth mission")
+        factory = lambda: DepthSchedule(o["target_depth"], o["surface_depth"], o["cycles"])  # noqa: E731
         stop_time = DEPTH_STOP_CAP
     else:
         try:
-            schedule = CsvSchedule(args.schedule_csv, capacity=capacity)
+            schedule = CsvSchedule(o["schedule_csv"], capacity=capacity)
         except ValueError as error:
             raise UsageError(str(error)) from None
         factory = lambda: schedule  # noqa: E731
         stop_time = float(schedule.times[-1])
-    if args.stop_time is not None:
-        stop_time = args.stop_time
-    if not (math.isfinite(stop_time) and stop_time > 0):
-        raise UsageError(f"--stop-time must be a positive number of seconds, got {stop_time}")
-    n = round(stop_time / args.step)
-    if n < 1 or not math.isclose(n * args.step, stop_time, rel_tol=1e-9, abs_tol=1e-9):
-        raise UsageError(f"--stop-time {stop_time} s is not a whole number of --step {args.step} s")
-    if not Path(args.fmu).exists():
-        raise UsageError(f"{args.fmu} does not exist: run ./build.sh first")
-    flight = dict(scenario=scenario, schedule=factory().describe(), params=params,
-                  step=args.step, stop_time=stop_time)
-    return flight, factory
+        if o["stop_time"] is None and not stop_time > 0:
+            raise UsageError(f"{o['schedule_csv']}: the schedule ends at {stop_time:g} s, so the flight would be "
+                             f"empty: add rows or give --stop-time")
+    if o["stop_time"] is not None:
+        stop_time = o["stop_time"]
+    step = o["step"]
+    n = round(stop_time / step)
+    check_work(n + 1, o["max_steps"])
+    if n < 1 or not math.isclose(n * step, stop_time, rel_tol=1e-9, abs_tol=1e-9):
+        raise UsageError(f"--stop-time {stop_time:g} s is not a whole number of --step {step:g} s")
+    flight = dict(scenario=scenario, schedule=factory().describe(), params=params, step=step, stop_time=stop_time)
+    return flight, factory, dict(fmu=fmu, max_steps=o["max_steps"], progress=not args.no_progress)
 
 
-def run_flight(flight, factory, fmu):
+def warn(text):
+    print(f"harness: warning: {text}", file=sys.stderr)
+
+
+def run_flight(flight, factory, how):
     schedule = factory()
     stop_when = getattr(schedule, "done", None)
-    data = fly(schedule, flight["stop_time"], flight["step"], flight["params"], fmu, stop_when=stop_when)
+    data = fly(schedule, flight["stop_time"], flight["step"], flight["params"], how["fmu"], stop_when=stop_when,
+               progress=how["progress"], max_steps=how["max_steps"], on_warning=lambda text: warn(f"the FMU: {text}"))
     if flight["scenario"] == "depth":
         flight["mission_complete"] = bool(schedule.finished)
+        if not schedule.finished:
+            warn(f"the depth mission did not complete its {schedule.cycles} cycles by {flight['stop_time']:g} s "
+                 f"({schedule.completed} done): give a longer --stop-time")
     return data
 
 
@@ -140,7 +243,16 @@ def golden_for(flight):
         return None
     with open(GOLDEN) as f:
         meta = json.loads(f.readline().lstrip("# "))
-    return results_io.read_csv(GOLDEN) if meta == golden_flight_key(flight) else None
+    return read_golden(GOLDEN) if meta == golden_flight_key(flight) else None
+
+
+def read_golden(path):
+    golden = results_io.read_csv(path)
+    missing = [c for c in ("time", *checks.GOLDEN_TOLERANCE) if c not in golden.dtype.names]
+    if missing:
+        raise UsageError(f"{path} is not a golden results table: it has no column(s) {', '.join(missing)} "
+                         f"(write one with 'python -m harness golden' or 'fly')")
+    return golden
 
 
 def golden_flight_key(flight):
@@ -148,55 +260,78 @@ def golden_flight_key(flight):
                 step=flight["step"], stop_time=flight["stop_time"])
 
 
-def print_summary(summary, out=sys.stdout):
+def print_summary(summary, out=None, verb="flew"):
+    out = out or sys.stdout
     totals = summary["totals"]
-    print(f"flew {totals['duration']:.0f} s: {totals['horizontal_distance']:.1f} m forward, "
+    print(f"{verb} {totals['duration']:.0f} s: {totals['horizontal_distance']:.1f} m forward, "
           f"depth {totals['min_depth']:.1f} .. {totals['max_depth']:.1f} m, "
           f"pumped {totals['pumped_water_mass']:.2f} kg of water", file=out)
     print(f"{'glide':6} {'start s':>8} {'length s':>8} {'dz m':>8} {'dx m':>8} {'speed m/s':>10} "
           f"{'trim':>8} {'path deg':>9} {'trim':>7} {'pitch deg':>9} {'trim':>7}", file=out)
+    deg = lambda a: math.degrees(analysis.wrap_angle(a))  # noqa: E731
     for g in summary["glides"]:
         row = f"{g['kind']:6} {g['start']:8.0f} {g['duration']:8.0f} {g['depth_change']:8.2f} {g['horizontal_distance']:8.2f}"
         if "steady" in g and "speed" in g.get("trim", {}):
             s, t = g["steady"], g["trim"]
-            row += (f" {s['speed']['mean']:10.4f} {t['speed']:8.4f} {math.degrees(s['glide_path_angle']['mean']):9.2f} "
-                    f"{math.degrees(t['glide_path_angle']):7.2f} {math.degrees(s['theta']['mean']):9.2f} "
-                    f"{math.degrees(t['theta']):7.2f}")
+            row += (f" {s['speed']['mean']:10.4f} {t['speed']:8.4f} {deg(s['glide_path_angle']['mean']):9.2f} "
+                    f"{deg(t['glide_path_angle']):7.2f} {deg(s['theta']['mean']):9.2f} {deg(t['theta']):7.2f}")
+        elif "steady" in g:
+            row += f"   (steady part; trim: {g.get('trim', {}).get('error', 'none')})"
         else:
             row += "   (no steady part)"
         print(row, file=out)
 
 
-def cmd_fly(args):
-    flight, factory = mission(args)
-    out_dir = args.output_dir or REPO / "out" / flight["scenario"]
-    data = run_flight(flight, factory, args.fmu)
-    summary = summarize(flight, data)
-    # Write only after the flight succeeded, so that a failed run leaves nothing misleading.
+def write_flight(out_dir, flight, data, summary):
     from .plots import make_plots
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    results_io.write_csv(out_dir / "results.csv", data)
-    results_io.write_summary(out_dir / "summary.json", summary)
-    plots = make_plots(data, out_dir, flight["scenario"])
+    try:
+        results_io.write_csv(out_dir / "results.csv", data)
+        results_io.write_summary(out_dir / "summary.json", summary)
+        return make_plots(data, out_dir, flight_label(flight))
+    except OSError as error:
+        raise write_error(out_dir, error) from None
+
+
+def flight_label(flight):
+    """What a plot title says about the flight: the scenario and every parameter changed from Table 1."""
+    changed = ", ".join(f"{k} = {v:g}" for k, v in flight["params"].items())
+    return f"{flight['scenario']} schedule; {changed or 'Table 1 parameters'}"
+
+
+def cmd_fly(args):
+    flight, factory, how = mission(args)
+    data = run_flight(flight, factory, how)
+    summary = summarize(flight, data)
+    plots = write_flight(args.output, flight, data, summary)
     print_summary(summary)
-    print(f"wrote {out_dir}/results.csv, summary.json and {len(plots)} plots")
+    print(f"wrote {args.output_target}/results.csv, summary.json and {len(plots)} plots")
     return 0
 
 
 def cmd_check(args):
     if args.results_dir is not None:
+        given = given_flight_options(args)
+        if given:
+            raise UsageError(f"check {args.results_dir} reads a finished flight, so {_option(given[0])} does nothing: "
+                             f"drop it, or leave out the folder to fly afresh")
         folder = Path(args.results_dir)
         if not (folder / "results.csv").exists() or not (folder / "summary.json").exists():
             raise UsageError(f"{folder} has no results.csv and summary.json (write them with 'fly')")
-        data = results_io.read_csv(folder / "results.csv")
-        flight = results_io.read_summary(folder / "summary.json")["flight"]
+        data = results_io.read_csv(folder / "results.csv", required=("time", "x", "z", "theta", "speed", "alpha",
+                                                                     "glide_path_angle", "tank_mass",
+                                                                     "tank_mass_rate", "net_buoyancy"))
+        summary_file = results_io.read_summary(folder / "summary.json")
+        flight = summary_file.get("flight") if isinstance(summary_file, dict) else None
+        if not isinstance(flight, dict) or not {"scenario", "params", "step", "stop_time"} <= set(flight):
+            raise UsageError(f"{folder / 'summary.json'} does not describe a flight (write it with 'fly')")
+        verb = f"read {folder}:"
     else:
-        flight, factory = mission(args)
-        data = run_flight(flight, factory, args.fmu)
+        flight, factory, how = mission(args)
+        data = run_flight(flight, factory, how)
+        verb = "flew"
     summary = summarize(flight, data)
     if args.golden:
-        golden = results_io.read_csv(args.golden)
+        golden = read_golden(args.golden)
     elif args.no_golden:
         golden = None
     else:
@@ -205,132 +340,233 @@ def cmd_check(args):
     if flight.get("mission_complete") is False:
         found.append(checks.Check("depth mission completes", False,
                                   f"the {flight['schedule']['cycles']} cycles were not done by {flight['stop_time']} s"))
-    print_summary(summary)
+    print_summary(summary, verb=verb)
     print()
     print(checks.report(found))
-    if golden is None:
+    if golden is None and not args.no_golden:
         print("(no golden comparison: this is not the flight tests/data/golden_paper.csv was made from)")
     return 0 if all(c.passed for c in found) else 1
 
 
 def cmd_trim(args):
-    params = dict(parse_param(text) for text in args.param)
-    try:
-        glide = steady_glide(args.ballast_mass, params)
-    except ValueError as error:
-        print(f"harness trim: {error}", file=sys.stderr)
-        return 1
+    from .trim import linear_stability, steady_glide
+    fmu = require_fmu(args.fmu or DEFAULT_FMU)
+    md = glider_model_description(str(fmu), fmu.stat().st_mtime_ns)
+    params = parse_params(args.param, md)
+    glide = steady_glide(args.ballast_mass, params)
+    stability = linear_stability(glide, params, fmu)
     kind = "dive" if glide.vertical_speed > 0 else "climb"
-    print(f"steady {kind} at ballast_mass = {glide.ballast_mass} kg:")
+    if abs(analysis.wrap_angle(glide.theta)) > math.pi / 2:
+        kind += ", upside down (|pitch| > 90 deg: the glider has capsized)"
+    print(f"{'stable' if stability.stable else 'UNSTABLE'} steady {kind} at ballast_mass = {glide.ballast_mass} kg:")
     print(f"  speed             {glide.speed:.6f} m/s")
     print(f"  angle of attack   {glide.alpha:+.6f} rad ({math.degrees(glide.alpha):+.3f} deg)")
     print(f"  pitch             {glide.theta:+.6f} rad ({math.degrees(glide.theta):+.3f} deg)")
     print(f"  glide-path angle  {glide.glide_path_angle:+.6f} rad ({math.degrees(glide.glide_path_angle):+.3f} deg)")
     print(f"  horizontal speed  {glide.horizontal_speed:.6f} m/s")
     print(f"  vertical speed    {glide.vertical_speed:+.6f} m/s (positive down)")
+    print(f"  eigenvalues       {stability.describe()}")
+    if not stability.stable:
+        print("  the glider does not settle into this glide: a small disturbance grows")
     return 0
 
 
 def cmd_golden(args):
     """Regenerate tests/data/golden_paper.csv from the current FMU, on purpose."""
-    args.scenario, args.schedule_csv, args.param, args.stop_time, args.step = "paper", None, [], None, 1.0
-    args.dive_hold, args.climb_hold, args.ramp = PaperSchedule.dive_hold, PaperSchedule.climb_hold, PaperSchedule.ramp
-    flight, factory = mission(args)
-    data = run_flight(flight, factory, args.fmu)
+    fmu = args.fmu
+    for name in FLIGHT_DEFAULTS:
+        setattr(args, name, None)
+    args.fmu, args.scenario, args.param, args.no_progress = fmu, "paper", [], True
+    flight, factory, how = mission(args)
+    data = run_flight(flight, factory, how)
     GOLDEN.parent.mkdir(parents=True, exist_ok=True)
     partial = GOLDEN.with_suffix(".partial")
-    results_io.write_csv(partial, data, ["time", "ballast_mass", *checks.GOLDEN_TOLERANCE], precision=12,
-                         comment=json.dumps(golden_flight_key(flight)))
-    partial.replace(GOLDEN)
+    try:
+        results_io.write_csv(partial, data, ["time", "ballast_mass", *checks.GOLDEN_TOLERANCE], precision=12,
+                             comment=json.dumps(golden_flight_key(flight)))
+        partial.replace(GOLDEN)
+    except OSError as error:
+        partial.unlink(missing_ok=True)
+        raise write_error(GOLDEN, error) from None
     print(f"wrote {GOLDEN} ({len(data)} rows)")
     return 0
 
 
 def cmd_sweep(args):
     from . import sweep
-    try:
-        ranges = [sweep.parse_range(text) for text in args.vary]
-    except ValueError as error:
-        raise UsageError(str(error)) from None
+    ranges = [sweep.parse_range(text) for text in args.vary]
     if not ranges:
         raise UsageError("sweep needs at least one --vary NAME=LOW:HIGH")
     if len({r.name for r in ranges}) != len(ranges):
         raise UsageError("each parameter may be varied once")
     if args.grid is not None:
-        if args.grid < 1:
-            raise UsageError("--grid needs at least 1 point per parameter")
+        if args.samples is not None or args.seed is not None:
+            raise UsageError("--grid takes every combination: --samples and --seed do nothing with it")
+        check_work(args.grid ** len(ranges), args.max_missions or sweep.MAX_MISSIONS, what="missions")
         samples = sweep.grid_samples(ranges, args.grid)
     else:
-        if args.samples < 1:
-            raise UsageError("--samples must be at least 1")
-        samples = sweep.random_samples(ranges, args.samples, args.seed)
-    if not Path(args.fmu).exists():
-        raise UsageError(f"{args.fmu} does not exist: run ./build.sh first")
-    out_dir = args.output_dir or REPO / "out" / "sweep"
-    rows = sweep.sweep_to_folder(out_dir, ranges, samples, scheduler=args.scheduler, workers=args.workers,
-                                 serial=args.serial, progress=not args.no_progress, cycles=args.cycles,
-                                 step=args.step, fmu=str(args.fmu))
-    failed = [r for r in rows if r["status"] != "ok"]
-    print(f"{len(rows)} missions, {len(failed)} failed; wrote {out_dir}/sweep.csv and trade_offs.png")
+        n = 20 if args.samples is None else args.samples
+        check_work(n, args.max_missions or sweep.MAX_MISSIONS, what="missions")
+        samples = sweep.random_samples(ranges, n, 0 if args.seed is None else args.seed)
+    if args.serial and (args.scheduler or args.workers is not None):
+        raise UsageError("--serial flies here without Dask: --scheduler and --workers do nothing with it")
+    if args.scheduler and args.workers is not None:
+        raise UsageError("--workers sizes the local cluster: it does nothing with --scheduler")
+    fmu = require_fmu(args.fmu or DEFAULT_FMU)
+    check_work(round(DEPTH_STOP_CAP / args.step) + 1, None)
+    result = sweep.sweep_to_folder(args.output, ranges, samples, scheduler=args.scheduler,
+                                   workers=args.workers or 2, serial=args.serial, progress=not args.no_progress,
+                                   cycles=args.cycles, step=args.step, fmu=str(fmu))
+    rows = result.rows
+    failed = [r for r in rows if r["status"] == "failed"]
+    done = [r for r in rows if r["status"] != "not run"]
+    if result.interrupted:
+        print(f"interrupted: {len(done)} of {len(rows)} missions done ({len(failed)} failed); wrote "
+              f"{args.output_target}/sweep.csv with the rest marked 'not run'", file=sys.stderr)
+        return 130
+    print(f"{len(rows)} missions, {len(failed)} failed; wrote {args.output_target}/sweep.csv and trade_offs.png")
     for r in failed:
         print(f"  sample {r['sample']} failed: {r['error']}")
+    if len(failed) == len(rows):
+        print("harness sweep: every mission failed (see above)", file=sys.stderr)
+        return 1
     return 0
 
 
-def build_parser():
-    parser = argparse.ArgumentParser(prog="python -m harness", description=DESCRIPTION,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("fly", help="fly one mission; write results.csv, summary.json and plots",
-                       description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+def fly_arguments(p):
     add_flight_options(p)
-    p.add_argument("--output-dir", type=Path, help="where to write (default out/<scenario>/)")
-    p.set_defaults(func=cmd_fly)
-    p = sub.add_parser("check", help="check a results folder, or a fresh flight; exit 1 if a check fails",
-                       description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def check_arguments(p):
     p.add_argument("results_dir", nargs="?", type=Path, help="a folder written by fly (else fly afresh)")
     add_flight_options(p)
-    p.add_argument("--golden", type=Path, help="compare with this golden file (default: tests/data/golden_paper.csv "
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--golden", type=Path, help="compare with this golden file (default: tests/data/golden_paper.csv "
                                                "when the flight is the one it was made from)")
-    p.add_argument("--no-golden", action="store_true", help="skip the golden comparison")
-    p.set_defaults(func=cmd_check)
-    p = sub.add_parser("trim", help="the steady glide at a ballast mass, from the force and moment balances")
-    p.add_argument("--ballast-mass", type=float, required=True, help="kg of water in the tank")
+    g.add_argument("--no-golden", action="store_true", help="skip the golden comparison")
+
+
+def trim_arguments(p):
+    p.add_argument("--ballast-mass", type=finite_float, required=True, help="kg of water in the tank, "
+                                                                            "within [0, tank_capacity]")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
-    p.set_defaults(func=cmd_trim)
-    p = sub.add_parser("sweep", help="one depth mission per sample of parameters, on Dask; a table and trade-off plots",
-                       description="Sweep FMU parameters (and the mission's heavy, light, target_depth and "
-                                   "surface_depth) over closed-loop depth missions. Each row of sweep.csv holds a "
-                                   "sample and its mean horizontal speed (m/s), mean steady glide-path angle (rad), "
-                                   "distance per cycle (m) and pumped water per km (L/km); a failed mission is "
-                                   "recorded with its error. The same --seed gives the same table.")
+    p.add_argument("--fmu", type=Path, help="the FMU whose linearized motion gives the stability "
+                                            "(default build/Glider.fmu)")
+
+
+def sweep_arguments(p):
+    from .sweep import MAX_MISSIONS
     p.add_argument("--vary", action="append", default=[], metavar="NAME=LOW:HIGH|NAME=+-P%",
                    help="a parameter and its range, e.g. --vary heavy=1.8:2.4 --vary K_D=+-20%% (repeatable)")
-    p.add_argument("--samples", type=int, default=20, help="random samples, uniform in the ranges (default 20)")
-    p.add_argument("--grid", type=int, help="instead: this many points per parameter, every combination")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
-    p.add_argument("--cycles", type=int, default=2, help="dive-climb cycles per mission (default 2)")
-    p.add_argument("--step", type=float, default=1.0, help="communication step, s (default 1)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
+    p.add_argument("--samples", type=positive_int, help="random samples, uniform in the ranges (default 20)")
+    p.add_argument("--grid", type=positive_int, help="instead: this many points per parameter, every combination")
+    p.add_argument("--seed", type=non_negative_int, help="seed of the random samples (default 0)")
+    p.add_argument("--max-missions", type=positive_int, help=f"most missions a sweep may fly (default {MAX_MISSIONS:,})")
+    p.add_argument("--cycles", type=positive_int, default=2, help="dive-climb cycles per mission (default 2)")
+    p.add_argument("--step", type=positive_float, default=1.0, help="communication step, s (default 1)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://host:8786 "
+                                       "(default: a local cluster)")
+    p.add_argument("--workers", type=positive_int, help="workers of the local cluster (default 2)")
     p.add_argument("--serial", action="store_true", help="no Dask: fly the missions one after another here")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--output-dir", type=Path, help="where to write (default out/sweep/)")
-    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
-    p.set_defaults(func=cmd_sweep)
-    p = sub.add_parser("golden", help="regenerate tests/data/golden_paper.csv from the current FMU, on purpose")
-    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
-    p.set_defaults(func=cmd_golden)
+    p.add_argument("--fmu", type=Path, help="the FMU to fly (default build/Glider.fmu)")
+
+
+def golden_arguments(p):
+    p.add_argument("--fmu", type=Path, help="the FMU to fly (default build/Glider.fmu)")
+
+
+SWEEP_DESCRIPTION = ("Sweep FMU parameters (and the mission's heavy, light, target_depth and surface_depth) over "
+                     "closed-loop depth missions. Each row of sweep.csv holds a sample and its mean horizontal speed "
+                     "(m/s), mean steady glide-path angle (rad), distance per cycle (m) and pumped water per km "
+                     "(L/km); a failed mission is recorded with its error. The same --seed gives the same table. "
+                     "Ctrl-C saves the missions done so far.")
+
+register(Subcommand("fly", "fly one mission; write results.csv, summary.json and plots", fly_arguments, cmd_fly,
+                    output=lambda args: REPO / "out" / (args.scenario or ("csv" if args.schedule_csv else "paper")),
+                    description=DESCRIPTION))
+register(Subcommand("check", "check a results folder, or a fresh flight; exit 1 if a check fails", check_arguments,
+                    cmd_check, description=DESCRIPTION))
+register(Subcommand("trim", "the steady glide at a ballast mass, from the force and moment balances, and its "
+                            "stability", trim_arguments, cmd_trim))
+register(Subcommand("sweep", "one depth mission per sample of parameters, on Dask; a table and trade-off plots",
+                    sweep_arguments, cmd_sweep, output=lambda args: REPO / "out" / "sweep",
+                    description=SWEEP_DESCRIPTION))
+register(Subcommand("golden", "regenerate tests/data/golden_paper.csv from the current FMU, on purpose",
+                    golden_arguments, cmd_golden))
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, with its errors in one line."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def build_parser():
+    for module in SUBCOMMAND_MODULES:
+        importlib.import_module(module)
+    parser = Parser(prog="python -m harness", description=DESCRIPTION,
+                    formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    for command in SUBCOMMANDS.values():
+        p = sub.add_parser(command.name, help=command.help, description=command.description or command.help,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        command.arguments(p)
+        if command.output is not None:
+            p.add_argument("--output-dir", type=folder_argument,
+                           help="where to write (a new or empty folder, or one the harness wrote; replaced only "
+                                "when every file is written)")
+        p.set_defaults(subcommand=command)
     return parser
+
+
+def run(command, args):
+    """Run one subcommand, its output folder written whole or not at all."""
+    if command.output is None:
+        return command.run(args)
+    target = args.output_dir or command.output(args)
+    folder = OutputFolder(target)
+    args.output, args.output_target = folder.prepare(), folder.target
+    try:
+        status = command.run(args)
+    except BrokenPipeError:
+        folder.commit()  # the reader of stdout went away after the files were written (they print last)
+        raise
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return status
 
 
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
+    prog = f"harness {args.command}"
     try:
-        return args.func(args)
-    except UsageError as error:
-        parser.error(str(error))  # exits with status 2
-    except (FlightError, FileNotFoundError, ValueError) as error:
-        print(f"harness: {error}", file=sys.stderr)
+        status = run(args.subcommand, args)
+        sys.stdout.flush()
+        return status
+    except HarnessError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        return error.exit_status
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; nothing was written", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader (e.g. `| head`) has gone: say nothing more, and let Python not complain at exit
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+    except MemoryError:
+        print(f"{prog}: out of memory: ask for less work (a larger --step, a shorter --stop-time)", file=sys.stderr)
+        return 1
+    except Exception as error:  # a bug: still one line, and the traceback on request
+        if os.environ.get("HARNESS_DEBUG"):
+            raise
+        print(f"{prog}: internal error: {type(error).__name__}: {error} (HARNESS_DEBUG=1 shows where)",
+              file=sys.stderr)
+        return 1
+
+
+__all__ = ["main", "register", "Subcommand", "FlightError", "UsageError"]

@@ -8,6 +8,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .analysis import wrap_angle  # noqa: E402
+
 
 def _figure(title):
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
@@ -22,8 +24,21 @@ def _save(fig, path):
     return path
 
 
+def _surface(ax, depth):
+    """The sea surface (z = 0), where the flight reaches it (the model has none: above it is not a real flight)."""
+    if np.min(depth) <= 0:
+        ax.axhline(0, color="tab:blue", lw=1, ls=":")
+        ax.annotate("sea surface z = 0", (0.01, 0), xycoords=("axes fraction", "data"), color="tab:blue",
+                    va="bottom", fontsize=8)
+
+
+def _legend(fig, ax):
+    """Legends beside the axes, never over the curves."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+
+
 def make_plots(results, out_dir, label=""):
-    """Write the PNGs into out_dir; returns their paths."""
+    """Write the PNGs into out_dir; returns their paths. label names the flight (scenario, changed parameters)."""
     out = Path(out_dir)
     t = results["time"]
     suffix = f" ({label})" if label else ""
@@ -33,7 +48,7 @@ def make_plots(results, out_dir, label=""):
     ax.plot(t, results["ballast_mass"], "--", label="commanded")
     ax.plot(t, results["tank_mass"], label="in the tank")
     ax.set(xlabel="time t [s]", ylabel="water mass [kg]")
-    ax.legend()
+    _legend(fig, ax)
     paths.append(_save(fig, out / "fig2a_ballast_mass.png"))
 
     # (file, title, x, y, x label, y label, depth downwards)
@@ -42,7 +57,7 @@ def make_plots(results, out_dir, label=""):
          "horizontal distance x [m]", "depth z [m]", True),
         ("fig3a_x.png", "Fig. 3a: horizontal distance", t, results["x"], "time t [s]", "x [m]", False),
         ("fig3b_z.png", "Fig. 3b: depth", t, results["z"], "time t [s]", "depth z [m]", True),
-        ("fig4_pitch.png", "Fig. 4: pitch angle", t, np.degrees(results["theta"]), "time t [s]",
+        ("fig4_pitch.png", "Fig. 4: pitch angle", t, np.degrees(wrap_angle(results["theta"])), "time t [s]",
          "pitch θ [deg], nose up positive", False),
         ("speed.png", "Speed through the water", t, results["speed"], "time t [s]", "speed V₀ [m/s]", False),
     ]
@@ -50,15 +65,16 @@ def make_plots(results, out_dir, label=""):
         fig, ax = _figure(title + suffix)
         ax.plot(x, y)
         if depth_down:
+            _surface(ax, y)
             ax.invert_yaxis()
         ax.set(xlabel=xlabel, ylabel=ylabel)
         paths.append(_save(fig, out / name))
 
     fig, ax = _figure("Angle of attack and glide-path angle" + suffix)
-    ax.plot(t, np.degrees(results["alpha"]), label="angle of attack α")
-    ax.plot(t, np.degrees(results["glide_path_angle"]), label="glide-path angle θ − α")
+    ax.plot(t, np.degrees(wrap_angle(results["alpha"])), label="angle of attack α")
+    ax.plot(t, np.degrees(wrap_angle(results["glide_path_angle"])), label="glide-path angle θ − α")
     ax.axhline(0, color="k", lw=0.5)
     ax.set(xlabel="time t [s]", ylabel="angle [deg]")
-    ax.legend()
+    _legend(fig, ax)
     paths.append(_save(fig, out / "angle_of_attack.png"))
     return paths

@@ -1,9 +1,12 @@
 """Results on disk: results.csv (every output at every communication point) and summary.json."""
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
+
+from .errors import UsageError
 
 
 def write_csv(path, results, columns=None, precision=17, comment=None):
@@ -16,20 +19,35 @@ def write_csv(path, results, columns=None, precision=17, comment=None):
         np.savetxt(f, table, delimiter=",", header=",".join(columns), comments="", fmt=f"%.{precision}g")
 
 
-def read_csv(path):
+def read_csv(path, required=("time",)):
+    """A results table as a structured array; UsageError naming the file if it is not one."""
     path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"{path} does not exist")
-    with open(path) as f:
-        comment_lines = 0
-        for line in f:
-            if not line.startswith("#"):
-                break
-            comment_lines += 1
-    data = np.genfromtxt(path, delimiter=",", names=True, skip_header=comment_lines)
-    if data.dtype.names is None or "time" not in data.dtype.names:
-        raise ValueError(f"{path} is not a results table with a time column")
-    return np.atleast_1d(data)
+    if not path.is_file():
+        raise UsageError(f"{path} does not exist or is not a file")
+    try:
+        with open(path, encoding="utf-8-sig") as f:
+            comment_lines = 0
+            for line in f:
+                if not line.startswith("#"):
+                    break
+                comment_lines += 1
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy warns about an empty file; we say it below
+            data = np.genfromtxt(path, delimiter=",", names=True, skip_header=comment_lines, invalid_raise=True,
+                                 encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise UsageError(f"{path} is not a CSV text file (UTF-8)") from None
+    except (ValueError, OSError) as error:
+        first = str(error).strip().splitlines()
+        raise UsageError(f"{path} is not a complete results table: {first[-1] if first else error}") from None
+    names = data.dtype.names or ()
+    missing = [c for c in required if c not in names]
+    if missing:
+        raise UsageError(f"{path} is not a results table: it has no column(s) {', '.join(missing)}")
+    data = np.atleast_1d(data)
+    if len(data) == 0 or any(np.isnan(data[c]).any() for c in names):
+        raise UsageError(f"{path} is not a complete results table: it has empty or non-numeric values")
+    return data
 
 
 def write_summary(path, summary):
@@ -37,4 +55,11 @@ def write_summary(path, summary):
 
 
 def read_summary(path):
-    return json.loads(Path(path).read_text())
+    try:
+        return json.loads(Path(path).read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise UsageError(f"{path} is not a JSON text file (UTF-8)") from None
+    except json.JSONDecodeError as error:
+        raise UsageError(f"{path} is not valid JSON ({error}): write it again with 'fly'") from None
+    except OSError as error:
+        raise UsageError(f"cannot read {path}: {error.strerror}") from None

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import WorkLimitError
+
 HEAVY = 2.2  # kg, Section 4
 LIGHT = 0.56  # kg, Section 4
 
@@ -14,8 +16,8 @@ LIGHT = 0.56  # kg, Section 4
 class PaperSchedule:
     """Section 4's open-loop saw-tooth: hold heavy, ramp to light, hold light, ramp to heavy.
 
-    Schedules with a rate(t) method are flown as ramps: fly() passes the slope to the FMU
-    with fmi2SetRealInputDerivatives, so the flight does not depend on the communication step.
+    fly() puts communication points on its corners (breakpoints) and passes each ramp's slope
+    (rate) with fmi2SetRealInputDerivatives, so the flight does not depend on the communication step.
 
     The paper gives the two masses and the start; the hold and ramp times are
     ours (see the README): the dive hold is shorter than the climb hold because
@@ -58,6 +60,18 @@ class PaperSchedule:
             return (self.heavy - self.light) / self.ramp
         return 0.0
 
+    def breakpoints(self, start, stop, limit=math.inf):
+        """The times in [start, stop] where the command or its slope changes."""
+        offsets = (0.0, self.dive_hold, self.dive_hold + self.ramp, self.dive_hold + self.ramp + self.climb_hold)
+        if (stop - start) / self.period * len(offsets) > limit:
+            raise WorkLimitError(f"the paper schedule has more than {limit:,} corners before {stop:g} s")
+        k = math.floor(start / self.period)
+        times = []
+        while k * self.period <= stop:
+            times.extend(t for t in (k * self.period + o for o in offsets) if start <= t <= stop)
+            k += 1
+        return sorted(set(times))
+
     def describe(self):
         return dict(kind="paper", heavy=self.heavy, light=self.light, dive_hold=self.dive_hold,
                     climb_hold=self.climb_hold, ramp=self.ramp, period=self.period)
@@ -85,8 +99,11 @@ class DepthSchedule:
     """
 
     def __init__(self, target_depth=30.0, surface_depth=5.0, cycles=3, heavy=HEAVY, light=LIGHT):
+        if not (surface_depth >= 0):
+            raise ValueError(f"surface depth {surface_depth:g} m is above the sea surface (depth 0): the climb "
+                             f"must turn at a depth of 0 m or more")
         if not (target_depth > surface_depth):
-            raise ValueError(f"target depth {target_depth} m must be deeper than the surface depth {surface_depth} m")
+            raise ValueError(f"target depth {target_depth:g} m must be deeper than the surface depth {surface_depth:g} m")
         if int(cycles) != cycles or cycles < 1:
             raise ValueError(f"cycles must be a positive whole number (got {cycles})")
         self.target_depth = float(target_depth)
@@ -126,11 +143,13 @@ class CsvSchedule:
 
     def __init__(self, path, capacity=None):
         self.path = str(path)
-        try:
-            with open(path, newline="") as f:
+        try:  # utf-8-sig: a spreadsheet's byte-order mark is not part of the header
+            with open(path, newline="", encoding="utf-8-sig") as f:
                 rows = [row for row in csv.reader(f) if row and not row[0].lstrip().startswith("#")]
         except OSError as error:
             raise ValueError(f"cannot read the schedule {path}: {error.strerror}") from None
+        except (UnicodeDecodeError, csv.Error) as error:
+            raise ValueError(f"{path} is not a CSV text file (UTF-8) with the header 'time,ballast_mass': {error}") from None
         if not rows or [c.strip() for c in rows[0]] != ["time", "ballast_mass"]:
             raise ValueError(f"{path}: the first line must be the header 'time,ballast_mass'")
         times, masses = [], []
@@ -171,6 +190,23 @@ class CsvSchedule:
         if i == 0 or i == len(self.times):
             return 0.0
         return float((self.masses[i] - self.masses[i - 1]) / (self.times[i] - self.times[i - 1]))
+
+    def breakpoints(self, start, stop, limit=math.inf):
+        """The row times in [start, stop] where the command or its slope changes (rows on a straight
+        line between their neighbours are no corner)."""
+        t, m = self.times, self.masses
+        keep = np.zeros(len(t), dtype=bool)
+        keep[[0, -1]] = True
+        if len(t) > 2:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                dt_left, dt_right = t[1:-1] - t[:-2], t[2:] - t[1:-1]
+                on_line = m[:-2] + (m[2:] - m[:-2]) * dt_left / (t[2:] - t[:-2])
+            steps = (dt_left == 0) | (dt_right == 0)
+            keep[1:-1] = steps | ~(np.abs(m[1:-1] - on_line) <= 1e-12 * max(1.0, float(np.max(np.abs(m)))))
+        times = np.unique(t[keep & (t >= start) & (t <= stop)])
+        if len(times) > limit:
+            raise WorkLimitError(f"the schedule {self.path} has {len(times):,} corners, more than the limit of {limit:,}")
+        return times.tolist()
 
     def describe(self):
         return dict(kind="csv", path=self.path, rows=len(self.times))

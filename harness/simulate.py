@@ -3,12 +3,19 @@
 The loop is written out (rather than fmpy.simulate_fmu) because a mission
 schedule may be closed-loop: it reads the FMU's outputs at each communication
 point and sets the ballast command from them.
+
+The flight does not depend on the communication step: an open-loop schedule
+(one with breakpoints()) is flown with extra communication points at its
+corners, and over each step the FMU gets the command at the step's start and
+the schedule's slope inside the step (fmi2SetRealInputDerivatives), which is
+exact for a piecewise-linear schedule.
 """
 
 import atexit
 import functools
 import math
 import shutil
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -16,11 +23,15 @@ from fmpy import calloc, extract, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
-from .fmu import DEFAULT_FMU, model_description, require_fmu
+from .errors import FlightError, UsageError
+from .fmu import DEFAULT_FMU, glider_model_description, require_fmu
+from .validate import check_command, check_parameters, check_work, max_steps
+
+PROGRESS_MIN_STEPS = 100_000  # flights with more communication points than this show a progress bar
 
 
-class FlightError(RuntimeError):
-    """The FMU refused a value or a step; the message includes what the FMU logged."""
+class FMUWarning(UserWarning):
+    """The FMU answered fmi2Warning; the text is what it logged."""
 
 
 STATUS_NAMES = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
@@ -55,66 +66,121 @@ def unzipped(fmu=DEFAULT_FMU):
     return _unzipped(str(fmu), Path(fmu).stat().st_mtime_ns)
 
 
-def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, stop_when=None):
-    """Fly from start_time to stop_time with communication step `step`.
+def communication_points(schedule, stop_time, step, start_time=0.0, limit=None):
+    """[(time, schedule time, recorded)]: every multiple of `step` (recorded in the results) and every
+    corner of an open-loop schedule (schedule.breakpoints) between them. A corner within 1e-9 steps of a
+    grid point moves onto it, evaluated at the corner itself (so a step in the schedule is not missed)."""
+    n_steps = int(round((stop_time - start_time) / step))
+    if n_steps < 1 or not math.isclose(start_time + n_steps * step, stop_time, rel_tol=1e-9, abs_tol=1e-9):
+        raise UsageError(f"the stop time {stop_time:g} s is not a whole number of steps of {step:g} s")
+    limit = max_steps(limit)
+    check_work(n_steps + 1, limit)
+    points = [(start_time + i * step, start_time + i * step, True) for i in range(n_steps)]
+    points.append((stop_time, stop_time, True))
+    corners = getattr(schedule, "breakpoints", None)
+    if corners is not None:
+        extra = []
+        for c in corners(start_time, stop_time, limit=limit - n_steps):
+            i = int(round((c - start_time) / step))
+            if 0 <= i <= n_steps and abs(points[i][0] - c) <= 1e-9 * step:
+                points[i] = (points[i][0], c, True)
+            elif start_time < c < stop_time:
+                extra.append((c, c, False))
+        check_work(len(points) + len(extra), limit)
+        points = sorted(points + extra)
+    return points, n_steps
+
+
+def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, stop_when=None,
+        progress=False, max_steps=None, on_warning=None):
+    """Fly from start_time to stop_time and record every `step` seconds.
 
     schedule(t, outputs) -> ballast command in kg, where outputs is a dict of the
-    FMU's outputs at time t (the initial command is schedule(start_time, initial
-    outputs)). If the schedule has a rate(t) method, its slope is passed with
-    fmi2SetRealInputDerivatives, so that the FMU follows ramps exactly instead of
-    a staircase of communication steps.
+    FMU's outputs at time t. An open-loop schedule may have breakpoints(start, stop,
+    limit) (the times where its value or slope changes) and rate(t) (its slope):
+    then it is flown exactly, corners as extra communication points, slopes passed
+    with fmi2SetRealInputDerivatives. Without them the command is held over each step.
     stop_when(t, outputs) -> bool ends the flight early (a mission that is done).
-    Returns a numpy structured array with time, ballast_mass and every output.
+    Every command must lie in [0, tank_capacity] (the FMU would clamp it and fly
+    something else); parameters must lie within their bounds (harness.validate).
+    Warnings the FMU logs go to on_warning(text) (default: warnings.warn, FMUWarning).
+    Returns a numpy structured array with time, ballast_mass (the command the FMU
+    flew from that time on) and every output, one row per `step`.
     """
-    if not (stop_time > start_time):
-        raise ValueError(f"stop time {stop_time} must be after the start time {start_time}")
-    if not (step > 0 and math.isfinite(step)):
-        raise ValueError(f"the communication step must be positive (got {step})")
-    md = model_description(Path(unzipped(fmu)) / "modelDescription.xml")
+    if not (math.isfinite(start_time) and math.isfinite(stop_time) and stop_time > start_time):
+        raise UsageError(f"the stop time {stop_time} s must be after the start time {start_time} s")
+    if not (math.isfinite(step) and step > 0):
+        raise UsageError(f"the communication step must be a positive number of seconds (got {step})")
+    fmu = require_fmu(fmu)
+    md = glider_model_description(str(fmu), Path(fmu).stat().st_mtime_ns)
     vrs = {v.name: v.valueReference for v in md.modelVariables}
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     out_vrs = [vrs[n] for n in outputs]
-    params = dict(params or {})
-    unknown = sorted(set(params) - set(vrs))
-    if unknown:
-        raise ValueError(f"unknown parameter(s): {', '.join(unknown)}")
-
-    n_steps = int(round((stop_time - start_time) / step))
-    if not math.isclose(start_time + n_steps * step, stop_time, rel_tol=1e-9, abs_tol=1e-9):
-        raise ValueError(f"the stop time {stop_time} is not a whole number of steps of {step} s")
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped(fmu),
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
+    params = check_parameters(dict(params or {}), md)
+    starts = {v.name: float(v.start) for v in md.modelVariables if v.causality == "parameter"}
+    capacity = params.get("tank_capacity", starts.get("tank_capacity", math.inf))
+    points, n_steps = communication_points(schedule, stop_time, step, start_time, max_steps)
     rate = getattr(schedule, "rate", None)
+    if getattr(schedule, "breakpoints", None) is not None:  # open loop: every command is known now
+        for t, at, _ in points:
+            check_command(float(schedule(at, {})), capacity, f" at {at:g} s")
     rows = np.zeros(n_steps + 1, dtype=[("time", float), ("ballast_mass", float)] + [(n, float) for n in outputs])
     messages = []
-    callbacks = _callbacks(messages)
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped(fmu),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="glider")
+    bar = None
+    if progress and len(points) > PROGRESS_MIN_STEPS:
+        from tqdm import tqdm
+        bar = tqdm(total=stop_time - start_time, desc="flight", unit="s", unit_scale=True)
+    recorded = 0
     try:
-        slave.instantiate(loggingOn=False, callbacks=callbacks)
+        slave.instantiate(loggingOn=False, callbacks=_callbacks(messages))
         slave.setDebugLogging(True, ["logStatusWarning", "logStatusDiscard"])  # errors are always logged
         slave.setupExperiment(startTime=start_time, stopTime=stop_time)
         slave.enterInitializationMode()
         if params:
             slave.setReal([vrs[n] for n in params], [float(v) for v in params.values()])
         current = dict(zip(outputs, slave.getReal(out_vrs)))
-        command = float(schedule(start_time, current))
+        command = _command(schedule, start_time, current, capacity)
         slave.setReal([vrs["ballast_mass"]], [command])
         slave.exitInitializationMode()
-        for i in range(n_steps + 1):
-            t = start_time + i * step
+        for k, (t, at, record) in enumerate(points):
             current = dict(zip(outputs, slave.getReal(out_vrs)))
-            command = float(schedule(t, current))  # held from t to t + step
-            rows[i] = (t, command, *current.values())
-            if i == n_steps or (stop_when is not None and stop_when(t, current)):
-                rows = rows[:i + 1]
-                break
+            command = _command(schedule, at, current, capacity)  # from t to the next point
+            if record:
+                rows[recorded] = (t, command, *current.values())
+                recorded += 1
+                if k == len(points) - 1 or (stop_when is not None and stop_when(t, current)):
+                    break
+            h = points[k + 1][0] - t
             slave.setReal([vrs["ballast_mass"]], [command])
             if rate is not None:
-                slave.setRealInputDerivatives([vrs["ballast_mass"]], [1], [float(rate(t))])
-            slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                slave.setRealInputDerivatives([vrs["ballast_mass"]], [1], [float(rate(at + 0.5 * h))])
+            slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            if bar is not None:
+                bar.update(h)
         slave.terminate()
+    except FlightError:
+        raise
     except Exception as error:  # fmpy raises plain Exceptions for fmi2Error
         said = "; ".join(messages[-3:])
-        raise FlightError(f"the FMU stopped the flight: {error}" + (f" {said}" if said else "")) from error
+        raise FlightError(f"the FMU stopped the flight: {error}" + (f" {said}" if said else "")) from None
     finally:
+        if bar is not None:
+            bar.close()
         slave.freeInstance()
-    return rows
+        for text in messages:
+            if text.startswith("[WARNING]"):
+                if on_warning is None:
+                    warnings.warn(text, FMUWarning, stacklevel=2)
+                else:
+                    on_warning(text)
+    return rows[:recorded]
+
+
+def _command(schedule, t, outputs, capacity):
+    command = float(schedule(t, outputs))
+    if not (math.isfinite(command) and 0.0 <= command <= capacity):
+        raise FlightError(f"the schedule commanded {command:g} kg at {t:g} s, outside [0, tank_capacity = "
+                          f"{capacity:g} kg]: the tank cannot hold it")
+    return command

@@ -1,4 +1,4 @@
-"""Steady glide from a root solve of the force and moment balances.
+"""Steady glide from a root solve of the force and moment balances, and its stability.
 
 Independent of the C code: in a steady glide (Q = 0, constant ballast, tank at
 rest) the body-frame momenta are constant and the gyroscopic terms vanish, so
@@ -11,14 +11,31 @@ the external forces of eq. (3.4) must balance:
 with D = (K_D0 + K_D alpha^2) V^2, L = K_alpha alpha V^2, U = V cos(alpha),
 W = V sin(alpha); the last term is the Munk moment of unequal added masses
 (zero in the paper's model).
+
+For a given alpha the two force balances fix V^2 and theta, so the glide is a
+root of the moment balance in alpha alone. The lift and drag laws are small-angle
+fits, so only roots with |alpha| <= ALPHA_RANGE count: the physical glide, or
+none. Whether the glider settles into it comes from the eigenvalues of the
+linearized motion, taken from the FMU's own right-hand side (model exchange,
+fmi2GetDerivatives, central differences).
 """
 
+import ctypes
+import math
 from dataclasses import dataclass, asdict
+from pathlib import Path
 
 import numpy as np
-from scipy.optimize import fsolve
+from scipy.optimize import brentq
 
-from .fmu import parameter_defaults
+from .errors import HarnessError, UsageError
+from .fmu import DEFAULT_FMU, parameter_defaults
+
+ALPHA_RANGE = math.radians(20.0)  # rad: where a linear lift and a quadratic drag law can hold (a hull stalls beyond)
+
+
+class NoTrim(HarnessError):
+    """The balances have no root in the range the lift model covers."""
 
 
 @dataclass
@@ -37,7 +54,11 @@ class SteadyGlide:
 
 
 def mass_properties(p, ballast_mass):
-    x_tank = p["x_CB_tank_empty"] + (p["x_CB_tank_full"] - p["x_CB_tank_empty"]) * ballast_mass / p["tank_capacity"]
+    """Total mass and the CM's position from the CB (x forward, z down) of hull plus tank water.
+    The one place the harness computes them (trim's balances and everything built on them)."""
+    capacity = p["tank_capacity"]
+    fill = ballast_mass / capacity if capacity > 0 else 0.0
+    x_tank = p["x_CB_tank_empty"] + (p["x_CB_tank_full"] - p["x_CB_tank_empty"]) * fill
     M = p["m_h"] + ballast_mass
     x_cm = (p["m_h"] * p["x_CB_h"] + ballast_mass * x_tank) / M
     z_cm = (p["m_h"] * p["z_CB_h"] + ballast_mass * p["z_CB_tank"]) / M
@@ -58,26 +79,127 @@ def balance(p, ballast_mass, speed, alpha, theta):
     ])
 
 
+def _force_balance(p, net_weight, alpha):
+    """(V^2, theta) that balance the two forces at this alpha."""
+    cd = p["K_D0"] + p["K_D"] * alpha * alpha
+    cl = p["K_alpha"] * alpha
+    a = -cd * np.cos(alpha) + cl * np.sin(alpha)  # W sin(theta) = V^2 a
+    b = cd * np.sin(alpha) + cl * np.cos(alpha)   # W cos(theta) = V^2 b
+    s = np.sign(net_weight)
+    theta = np.arctan2(s * a, s * b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v2 = abs(net_weight) / np.hypot(a, b)
+    return v2, theta
+
+
 def steady_glide(ballast_mass, params=None):
-    """The steady glide at a constant ballast mass; raises ValueError if there is none."""
+    """The steady glide at a constant ballast mass with |alpha| <= ALPHA_RANGE.
+    UsageError for a mass the tank cannot hold, NoTrim when there is no such glide."""
     p = parameter_defaults()
     p.update(params or {})
-    M, _, _ = mass_properties(p, ballast_mass)
+    if not (math.isfinite(ballast_mass) and 0 <= ballast_mass <= p["tank_capacity"]):
+        raise UsageError(f"ballast_mass {ballast_mass:g} kg is outside [0, tank_capacity = {p['tank_capacity']:g} kg]")
+    M, x_cm, z_cm = mass_properties(p, ballast_mass)
     net_weight = (M - p["rho"] * p["v"]) * p["g"]
     if abs(net_weight) < 1e-9:
-        raise ValueError("the glider is neutrally buoyant: it has no steady glide (it hovers)")
-    sign = np.sign(net_weight)  # heavy dives (alpha > 0, theta < 0), light climbs
-    best = None
-    for alpha0 in (0.05, 0.15, 0.3):
-        guess = [0.3, sign * alpha0, -sign * 0.2]
-        solution, _, ier, _ = fsolve(lambda s: balance(p, ballast_mass, *s), guess, full_output=True, xtol=1e-13)
-        residual = float(np.max(np.abs(balance(p, ballast_mass, *solution))))
-        if ier == 1 and solution[0] > 0 and (best is None or residual < best[1]):
-            best = (solution, residual)
-    if best is None or best[1] > 1e-8:
-        raise ValueError(f"no steady glide found for ballast_mass = {ballast_mass} kg")
-    (speed, alpha, theta), residual = best
+        raise NoTrim("the glider is neutrally buoyant: it has no steady glide (it hovers)")
+
+    def moment(alpha):
+        v2, theta = _force_balance(p, net_weight, alpha)
+        return balance(p, ballast_mass, math.sqrt(v2), alpha, theta)[2]
+
+    grid = np.linspace(-ALPHA_RANGE, ALPHA_RANGE, 2001)
+    grid = grid[grid != 0.0]  # with K_D0 = 0 the forces vanish there
+    values = np.array([moment(a) for a in grid])
+    roots = []
+    for i in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) <= 0):
+        if not (np.isfinite(values[i]) and np.isfinite(values[i + 1])):
+            continue
+        alpha = brentq(moment, grid[i], grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        v2, theta = _force_balance(p, net_weight, alpha)
+        speed = math.sqrt(v2)
+        residual = float(np.max(np.abs(balance(p, ballast_mass, speed, alpha, theta))))
+        if np.isfinite(speed) and speed > 0 and residual < 1e-8 * max(1.0, abs(net_weight)):
+            roots.append((abs(alpha), alpha, speed, theta, residual))  # a jump of theta across +-pi is no root
+    if not roots:
+        raise NoTrim(f"no steady glide at ballast_mass = {ballast_mass:g} kg with |angle of attack| <= "
+                     f"{math.degrees(ALPHA_RANGE):g} deg, the range the lift and drag laws cover")
+    _, alpha, speed, theta, residual = min(roots)  # the gentlest, if the balances have several
     gamma = theta - alpha
     return SteadyGlide(ballast_mass=ballast_mass, speed=float(speed), alpha=float(alpha), theta=float(theta),
                        glide_path_angle=float(gamma), horizontal_speed=float(speed * np.cos(gamma)),
                        vertical_speed=float(-speed * np.sin(gamma)), residual=residual)
+
+
+@dataclass
+class Stability:
+    eigenvalues: list  # of the pitch, surge and heave motion (states theta and the three momenta)
+
+    @property
+    def stable(self):
+        return all(e.real < 0 for e in self.eigenvalues)
+
+    def describe(self):
+        return ", ".join(f"{e.real:+.4g}{e.imag:+.4g}j" if abs(e.imag) > 0 else f"{e.real:+.4g}"
+                         for e in self.eigenvalues) + " 1/s"
+
+
+def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
+    """Eigenvalues of the glider's motion linearized about the steady glide, from the FMU's own
+    derivatives (model exchange). x and z do not act back on the motion and the tank is at rest,
+    so the block of theta and the three momenta decides: stable when every real part is negative."""
+    from fmpy import read_model_description
+    from fmpy.fmi2 import FMU2Model
+    from .simulate import unzipped
+    folder = unzipped(fmu)
+    md = read_model_description(str(Path(folder) / "modelDescription.xml"))
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    model = FMU2Model(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.modelExchange.modelIdentifier,
+                      instanceName="trim")
+    start = dict(params or {})
+    start.update(theta0=glide.theta, U0=glide.speed * math.cos(glide.alpha),
+                 W0=glide.speed * math.sin(glide.alpha), Q0=0.0)
+    n = len(md.derivatives)
+    try:
+        model.instantiate(loggingOn=False)
+        model.setupExperiment(startTime=0.0)
+        model.enterInitializationMode()
+        model.setReal([vrs[k] for k in start], [float(v) for v in start.values()])
+        model.setReal([vrs["ballast_mass"]], [glide.ballast_mass])
+        model.exitInitializationMode()
+        model.enterContinuousTimeMode()
+        x0 = _states(model, n)
+        jacobian = np.zeros((n, n))
+        for j in range(n):
+            h = 1e-6 * max(1.0, abs(x0[j]))
+            columns = []
+            for sign in (1, -1):
+                x = x0.copy()
+                x[j] += sign * h
+                _set_states(model, x)
+                columns.append(_derivatives(model, n))
+            jacobian[:, j] = (columns[0] - columns[1]) / (2 * h)
+        model.terminate()
+    except Exception as error:  # fmpy raises plain Exceptions for fmi2Error
+        raise HarnessError(f"the FMU could not linearize the glide: {error}") from None
+    finally:
+        model.freeInstance()
+    state_names = [d.variable.derivative.name for d in md.derivatives]
+    keep = [i for i, name in enumerate(state_names) if name not in ("x", "z", "tank_mass")]
+    return Stability(sorted(np.linalg.eigvals(jacobian[np.ix_(keep, keep)]).tolist(), key=lambda e: (e.real, e.imag)))
+
+
+def _states(model, n):
+    x = (ctypes.c_double * n)()
+    model.getContinuousStates(x, n)
+    return np.array(x[:])
+
+
+def _set_states(model, values):
+    model.setContinuousStates((ctypes.c_double * len(values))(*values), len(values))
+
+
+def _derivatives(model, n):
+    dx = (ctypes.c_double * n)()
+    model.getDerivatives(dx, n)
+    return np.array(dx[:])

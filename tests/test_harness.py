@@ -121,9 +121,9 @@ def test_check_fails_when_a_model_parameter_has_its_sign_flipped(fmu):
     (["--param", "K_D0=fast"], "--param K_D0: 'fast' is not a number"),
     (["--param", "K_D0=nan"], "must be finite"),
     (["--param", "K_D0"], "--param expects NAME=VALUE"),
-    (["--stop-time", "-5"], "--stop-time must be a positive number"),
+    (["--stop-time", "-5"], "argument --stop-time: expected a positive number, got '-5'"),
     (["--stop-time", "10.5"], "is not a whole number of --step"),
-    (["--step", "0"], "--step must be a positive number"),
+    (["--step", "0"], "argument --step: expected a positive number, got '0'"),
     (["--schedule-csv", "missing.csv"], "cannot read the schedule missing.csv"),
 ])
 def test_bad_command_lines_are_refused_before_anything_runs(fmu, tmp_path, args, message):
@@ -146,18 +146,18 @@ def test_a_schedule_with_nan_is_refused(fmu, tmp_path):
 
 def test_a_flight_the_fmu_refuses_writes_nothing(fmu, tmp_path):
     out = tmp_path / "out"
-    run = harness("fly", "--param", "m_h=-3", "--output-dir", out)
+    run = harness("fly", "--param", "v=0", "--output-dir", out)  # within its bounds, refused with the others
     assert run.returncode == 1
-    assert "harness: the FMU stopped the flight" in run.stderr
+    assert "harness fly: the FMU stopped the flight" in run.stderr and "volume v must be positive" in run.stderr
     assert not out.exists()
 
 
 def test_trim_prints_the_steady_glide(fmu):
     run = harness("trim", "--ballast-mass", 2.2)
     assert run.returncode == 0
-    assert "steady dive at ballast_mass = 2.2 kg" in run.stdout
+    assert "stable steady dive at ballast_mass = 2.2 kg" in run.stdout
     assert "speed             0.452989 m/s" in run.stdout
-    assert harness("trim", "--ballast-mass", 0.56).stdout.startswith("steady climb")
+    assert harness("trim", "--ballast-mass", 0.56).stdout.startswith("stable steady climb")
     neutral = harness("trim", "--ballast-mass", 0.0274 * 1023.6 - 26.9)
     assert neutral.returncode == 1 and "neutrally buoyant" in neutral.stderr
 

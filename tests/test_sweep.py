@@ -30,7 +30,7 @@ def test_twenty_samples_on_a_local_dask_cluster_give_the_serial_table(fmu):
 
 
 def test_an_impossible_sample_is_recorded_as_failed_and_the_sweep_finishes(fmu, tmp_path):
-    run = subprocess.run([sys.executable, "-m", "harness", "sweep", "--vary", "v=-0.01:0.0274", "--grid", "3",
+    run = subprocess.run([sys.executable, "-m", "harness", "sweep", "--vary", "v=0:0.0274", "--grid", "3",
                           "--no-progress", "--output-dir", str(tmp_path)], cwd=REPO, capture_output=True, text=True,
                          timeout=300)
     assert run.returncode == 0, run.stderr
@@ -38,7 +38,7 @@ def test_an_impossible_sample_is_recorded_as_failed_and_the_sweep_finishes(fmu, 
     with open(tmp_path / "sweep.csv") as f:
         rows = list(csv.DictReader(f))
     assert [r["status"] for r in rows] == ["failed", "failed", "ok"]
-    assert "v = -0.01 is outside its range" in rows[0]["error"]  # refused by the FMU
+    assert "the volume v must be positive" in rows[0]["error"]  # refused by the FMU
     assert "cycles were not done" in rows[1]["error"]  # 9 litres: too heavy ever to climb
     assert rows[0]["mean_horizontal_speed"] == "nan"
     assert float(rows[2]["mean_horizontal_speed"]) > 0
