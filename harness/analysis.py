@@ -79,7 +79,8 @@ def summarize_glides(results, params=None):
         if len(steady) >= 2:
             entry["steady"] = dict(
                 start=float(t[steady[0]]), end=float(t[steady[-1]]),
-                ballast_mass=float(np.mean(results["tank_mass"][steady])),
+                # the mean of a tank at rest at its capacity may pass it by a rounding error
+                ballast_mass=float(np.clip(np.mean(results["tank_mass"][steady]), 0.0, p["tank_capacity"])),
                 speed=_stats(results["speed"][steady]),
                 glide_path_angle=_angle_stats(results["glide_path_angle"][steady]),
                 theta=_angle_stats(results["theta"][steady]),

@@ -413,7 +413,11 @@ def cmd_sweep(args):
     if args.scheduler and args.workers is not None:
         raise UsageError("--workers sizes the local cluster: it does nothing with --scheduler")
     fmu = require_fmu(args.fmu or DEFAULT_FMU)
-    check_work(round(DEPTH_STOP_CAP / args.step) + 1, None)
+    n = round(DEPTH_STOP_CAP / args.step)
+    check_work(n + 1, None)
+    if not math.isclose(n * args.step, DEPTH_STOP_CAP, rel_tol=1e-9):
+        raise UsageError(f"--step {args.step:g} s does not divide a mission's {DEPTH_STOP_CAP:g} s cap: choose a "
+                         f"step that does (e.g. 0.5, 1, 2, 10)")
     result = sweep.sweep_to_folder(args.output, ranges, samples, scheduler=args.scheduler,
                                    workers=args.workers or 2, serial=args.serial, progress=not args.no_progress,
                                    cycles=args.cycles, step=args.step, fmu=str(fmu))

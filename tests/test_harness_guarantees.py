@@ -191,10 +191,13 @@ def test_pumped_volume_uses_the_swept_density(fmu):
     (["--vary", "K_D=+-200%"], ["K_D's range [0, inf]"]),
     (["--vary", "x_CB_h=+-20%"], ["x_CB_h's default is 0", "LOW:HIGH"]),
     (["--serial", "--workers", "3"], ["--workers do nothing"]),
+    (["--step", "0.3"], ["does not divide a mission's 20000 s cap"]),
+    (["--serial", "--output-dir", "README.md"], ["README.md: is a file"]),  # refused before any mission flies
 ])
 def test_bad_sweep_options_are_usage_errors(fmu, tmp_path, args, words):
     vary = [] if "--vary" in args else ["--vary", "heavy=2:2.2"]
-    run = harness("sweep", *vary, *args, "--output-dir", tmp_path / "out", timeout=60)
+    out = [] if "--output-dir" in args else ["--output-dir", tmp_path / "out"]
+    run = harness("sweep", *vary, *args, *out, timeout=60)
     one_line_error(run, 2, *words)
     assert not (tmp_path / "out").exists()
 
@@ -393,3 +396,14 @@ def test_a_registered_subcommand_inherits_the_boundary_and_the_folder_guarantee(
         assert cli.main(["selftest"]) == 0 and (tmp_path / "default" / "table.csv").read_text() == "partial"
     finally:
         cli.SUBCOMMANDS.pop("selftest")
+
+
+def test_warnings_the_fmu_logs_reach_the_caller(fmu, monkeypatch):
+    # The harness refuses what the FMU would clamp; bypass that refusal to see the FMU's own warning arrive.
+    from harness import simulate
+    monkeypatch.setattr(simulate, "_command", lambda schedule, t, outputs, capacity: float(schedule(t, outputs)))
+    said = []
+    fly(lambda t, outputs: 3.0, 5, 1.0, fmu=fmu, on_warning=said.append)
+    assert said and "ballast_mass 3 kg is outside [0, tank_capacity = 2.5 kg]; clamped" in said[0]
+    with pytest.warns(simulate.FMUWarning, match="clamped"):
+        fly(lambda t, outputs: 3.0, 5, 1.0, fmu=fmu)
