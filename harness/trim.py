@@ -150,8 +150,9 @@ def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
     so the block of theta and the three momenta decides: stable when every real part is negative."""
     from fmpy import read_model_description
     from fmpy.fmi2 import FMU2Model
-    from .simulate import unzipped
+    from .simulate import _callbacks, unzipped
     folder = unzipped(fmu)
+    messages = []
     md = read_model_description(str(Path(folder) / "modelDescription.xml"))
     vrs = {v.name: v.valueReference for v in md.modelVariables}
     model = FMU2Model(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.modelExchange.modelIdentifier,
@@ -161,7 +162,7 @@ def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
                  W0=glide.speed * math.sin(glide.alpha), Q0=0.0)
     n = len(md.derivatives)
     try:
-        model.instantiate(loggingOn=False)
+        model.instantiate(loggingOn=False, callbacks=_callbacks(messages))
         model.setupExperiment(startTime=0.0)
         model.enterInitializationMode()
         model.setReal([vrs[k] for k in start], [float(v) for v in start.values()])
@@ -181,7 +182,8 @@ def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
             jacobian[:, j] = (columns[0] - columns[1]) / (2 * h)
         model.terminate()
     except Exception as error:  # fmpy raises plain Exceptions for fmi2Error
-        raise HarnessError(f"the FMU could not linearize the glide: {error}") from None
+        said = "; ".join(messages[-3:])
+        raise HarnessError(f"the FMU could not linearize the glide: {error}" + (f" {said}" if said else "")) from None
     finally:
         model.freeInstance()
     state_names = [d.variable.derivative.name for d in md.derivatives]
