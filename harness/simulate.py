@@ -99,7 +99,8 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
     FMU's outputs at time t. An open-loop schedule may have breakpoints(start, stop,
     limit) (the times where its value or slope changes) and rate(t) (its slope):
     then it is flown exactly, corners as extra communication points, slopes passed
-    with fmi2SetRealInputDerivatives. Without them the command is held over each step.
+    with fmi2SetRealInputDerivatives (with rate alone, the slope at the middle of each
+    step). Without them the command is held over each step.
     stop_when(t, outputs) -> bool ends the flight early (a mission that is done).
     Every command must lie in [0, tank_capacity] (the FMU would clamp it and fly
     something else); parameters must lie within their bounds (harness.validate).
