@@ -282,14 +282,15 @@ def print_summary(summary, out=None, verb="flew"):
         print(row, file=out)
 
 
-def write_flight(out_dir, flight, data, summary):
+def write_flight(out_dir, flight, data, summary, target=None):
+    """results.csv, summary.json and the plots into out_dir (the temporary folder that becomes target)."""
     from .plots import make_plots
     try:
         results_io.write_csv(out_dir / "results.csv", data)
         results_io.write_summary(out_dir / "summary.json", summary)
         return make_plots(data, out_dir, flight_label(flight))
     except OSError as error:
-        raise write_error(out_dir, error) from None
+        raise write_error(target or out_dir, error) from None
 
 
 def flight_label(flight):
@@ -302,7 +303,7 @@ def cmd_fly(args):
     flight, factory, how = mission(args)
     data = run_flight(flight, factory, how)
     summary = summarize(flight, data)
-    plots = write_flight(args.output, flight, data, summary)
+    plots = write_flight(args.output, flight, data, summary, args.output_target)
     print_summary(summary)
     print(f"wrote {args.output_target}/results.csv, summary.json and {len(plots)} plots")
     return 0
@@ -420,7 +421,7 @@ def cmd_sweep(args):
                          f"step that does (e.g. 0.5, 1, 2, 10)")
     result = sweep.sweep_to_folder(args.output, ranges, samples, scheduler=args.scheduler,
                                    workers=args.workers or 2, serial=args.serial, progress=not args.no_progress,
-                                   cycles=args.cycles, step=args.step, fmu=str(fmu))
+                                   cycles=args.cycles, step=args.step, fmu=str(fmu), target=args.output_target)
     rows = result.rows
     failed = [r for r in rows if r["status"] == "failed"]
     done = [r for r in rows if r["status"] != "not run"]

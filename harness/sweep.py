@@ -208,7 +208,7 @@ class SweepResult:
     interrupted: bool
 
 
-def sweep_to_folder(out_dir, ranges, samples, **kwargs):
+def sweep_to_folder(out_dir, ranges, samples, target=None, **kwargs):
     """Fly the sweep and write sweep.csv and trade_offs.png into out_dir. Interrupted (Ctrl-C), it
     writes the missions done so far, the others marked 'not run'."""
     rows = []
@@ -227,5 +227,5 @@ def sweep_to_folder(out_dir, ranges, samples, **kwargs):
         write_table(out / "sweep.csv", rows, names)
         plot_trade_offs(out / "trade_offs.png", rows, names)
     except OSError as error:
-        raise write_error(out, error) from None
+        raise write_error(target or out, error) from None
     return SweepResult(rows, interrupted)

@@ -271,6 +271,35 @@ def test_a_failed_write_leaves_the_old_folder_as_it_was(fmu, tmp_path, monkeypat
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporary folder left behind
 
 
+@pytest.fixture
+def small_filesystems(tmp_path):
+    """A full and a read-only file system (tmpfs), where this machine lets us mount them."""
+    import os
+    full, read_only = tmp_path / "full", tmp_path / "ro"
+    full.mkdir(), read_only.mkdir()
+    mounted = []
+    for folder, options in ((full, "size=256k"), (read_only, "ro,size=64k")):
+        if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(folder)],
+                                               capture_output=True).returncode != 0:
+            break
+        mounted.append(folder)
+    try:
+        if len(mounted) < 2:
+            pytest.skip("cannot mount a tmpfs here (needs root)")
+        yield full, read_only
+    finally:
+        for folder in mounted:
+            subprocess.run(["umount", str(folder)], check=True)
+
+
+def test_a_full_or_read_only_file_system_is_one_line_and_leaves_nothing(fmu, small_filesystems):
+    full, read_only = small_filesystems
+    one_line_error(harness("fly", "--output-dir", full / "out"), 1, f"could not write {full / 'out'}",
+                   "No space left on device", "as it was")
+    assert list(full.iterdir()) == []
+    one_line_error(harness("fly", "--output-dir", read_only / "out"), 2, "Read-only file system")
+
+
 @pytest.mark.parametrize("args,words", [
     (["--stop-time", "1e12"], ["limit of 2,000,000", "--max-steps", "HARNESS_MAX_STEPS"]),
     (["--step", "1e-9"], ["limit of 2,000,000"]),
