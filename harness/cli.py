@@ -36,7 +36,7 @@ from .fmu import DEFAULT_FMU, REPO, glider_model_description, parameter_defaults
 from .output import OutputFolder, folder_argument, write_error
 from .schedules import CsvSchedule, DepthSchedule, PaperSchedule
 from .simulate import fly
-from .validate import MAX_STEPS, MAX_STEPS_ENV, check_command, check_parameter, check_work, max_steps
+from .validate import MAX_STEPS, MAX_STEPS_ENV, check_command, check_parameter, check_work
 
 GOLDEN = REPO / "tests" / "data" / "golden_paper.csv"
 DEPTH_STOP_CAP = 20000.0  # s: the depth mission ends when its cycles are done, or here

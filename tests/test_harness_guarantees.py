@@ -436,3 +436,12 @@ def test_warnings_the_fmu_logs_reach_the_caller(fmu, monkeypatch):
     assert said and "ballast_mass 3 kg is outside [0, tank_capacity = 2.5 kg]; clamped" in said[0]
     with pytest.warns(simulate.FMUWarning, match="clamped"):
         fly(lambda t, outputs: 3.0, 5, 1.0, fmu=fmu)
+
+
+def test_an_interrupted_flight_writes_nothing(fmu, tmp_path, monkeypatch, capsys):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(cli, "fly", interrupted)
+    assert cli.main(["fly", "--output-dir", str(tmp_path / "out")]) == 130
+    assert capsys.readouterr().err == "harness fly: interrupted; nothing was written\n"
+    assert list(tmp_path.iterdir()) == []
