@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import HarnessError
+
 INCH = 0.0254   # m
 CC = 1e-6       # m3
 DBAR = 1e4      # Pa
@@ -29,7 +31,7 @@ SLOCUM_SENSORS = ("m_depth", "m_pitch", "m_ballast_pumped", "m_battpos")
 CSV_COLUMNS = ("time", "depth", "pitch", "ballast_pumped", "battery_position")
 
 
-class RecordingError(ValueError):
+class RecordingError(HarnessError, ValueError):
     """A recording that cannot be replayed; the message names the file and the problem."""
 
 

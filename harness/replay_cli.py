@@ -1,29 +1,23 @@
-"""Command line of `replay` and `calibrate` (registered by harness/cli.py)."""
+"""Command line of `replay` and `calibrate`, registered with harness.cli (its error boundary, and for replay
+its whole-or-nothing output folder)."""
 
 import math
 from pathlib import Path
 
+from .cli import Subcommand, UsageError, register
 from .fmu import DEFAULT_FMU, REPO
 
 RECORDING_HELP = ("a CSV file (time,depth,pitch,ballast_pumped,battery_position[,density] in s, m, rad, cc, "
                   "inches, kg/m3) or a quoted glob of Slocum dbd/ebd files")
 
 
-def add_commands(sub):
-    p = sub.add_parser("replay", help="fly a recorded mission's pump and battery; recorded vs simulated, RMS errors",
-                       description="Fly the FMU through a recorded Slocum mission (its pumped volume, battery "
-                                   "position and in-situ density) from the recorded start; write replay.csv, "
-                                   "replay.png and rms.csv (depth rate and pitch over the glides: depth between "
-                                   "15 %% and 85 %% of the recording's range).")
+def replay_arguments(p):
     add_recording_options(p)
     p.add_argument("--params", type=Path, metavar="FILE", help="parameters (JSON name -> value; default: the "
                                                                 "documented shallow Slocum)")
-    p.add_argument("--output-dir", type=Path, help="where to write (default out/replay/)")
-    p.set_defaults(func=cmd_replay)
-    p = sub.add_parser("calibrate", help="fit parameters to a recording's depth rate and pitch (least squares)",
-                       description="Fit parameters to the depth rate and pitch of a recording's glides with "
-                                   "scipy.optimize.least_squares, and write a parameter file that fly, replay, "
-                                   "trim and sweep take with --params.")
+
+
+def calibrate_arguments(p):
     add_recording_options(p)
     p.add_argument("--params", type=Path, metavar="FILE", help="start from these parameters (default: the "
                                                                 "documented shallow Slocum)")
@@ -32,7 +26,6 @@ def add_commands(sub):
     p.add_argument("--train", metavar="T0:T1", help="fit on the samples between these times, s since the first "
                                                     "(default: the whole recording)")
     p.add_argument("--output", type=Path, help="the parameter file to write (default out/calibrated.json)")
-    p.set_defaults(func=cmd_calibrate)
 
 
 def add_recording_options(p):
@@ -41,8 +34,15 @@ def add_recording_options(p):
     p.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help="the FMU (default build/Glider.fmu)")
 
 
+REPLAY_DESCRIPTION = ("Fly the FMU through a recorded Slocum mission (its pumped volume, battery position and "
+                      "in-situ density) from the recorded start; write replay.csv, replay.png and rms.csv (depth "
+                      "rate and pitch over the glides: depth between 15 %% and 85 %% of the recording's range).")
+CALIBRATE_DESCRIPTION = ("Fit parameters to the depth rate and pitch of a recording's glides with "
+                         "scipy.optimize.least_squares, and write a parameter file that fly, replay, trim and "
+                         "sweep take with --params.")
+
+
 def start_params(args):
-    from .cli import UsageError
     from .params import ParamsError, load_params
     if args.params is None:
         return {}
@@ -53,7 +53,6 @@ def start_params(args):
 
 
 def require_fmu(args):
-    from .cli import UsageError
     if not Path(args.fmu).exists():
         raise UsageError(f"{args.fmu} does not exist: run ./build.sh first")
 
@@ -64,15 +63,13 @@ def cmd_replay(args):
     params = start_params(args)
     require_fmu(args)
     rec = load_recording(args.recording, args.cache_dir)
-    out_dir = args.output_dir or REPO / "out" / "replay"
-    rows = replay_to_folder(rec, params, out_dir, args.fmu)
+    rows = replay_to_folder(rec, params, args.output, args.fmu)
     print(format_scores(rows))
-    print(f"wrote {out_dir}/replay.csv, rms.csv and replay.png")
+    print(f"wrote {args.output_target}/replay.csv, rms.csv and replay.png")
     return 0
 
 
 def parse_train(text):
-    from .cli import UsageError
     start, sep, stop = (text or "").partition(":")
     try:
         window = (float(start), float(stop))
@@ -85,7 +82,6 @@ def parse_train(text):
 
 def cmd_calibrate(args):
     from .calibrate import DEFAULT_FIT, CalibrationError, calibrate, check_fit_names
-    from .cli import UsageError
     from .params import write_params
     from .recordings import load_recording
     from .replay import SLOCUM
@@ -111,3 +107,10 @@ def cmd_calibrate(args):
         print(f"  warning: {report['warning']}")
     print(f"wrote {output}")
     return 0
+
+
+register(Subcommand("replay", "fly a recorded mission's pump and battery; recorded vs simulated, RMS errors",
+                    replay_arguments, cmd_replay, output=lambda args: REPO / "out" / "replay",
+                    description=REPLAY_DESCRIPTION))
+register(Subcommand("calibrate", "fit parameters to a recording's depth rate and pitch (least squares)",
+                    calibrate_arguments, cmd_calibrate, description=CALIBRATE_DESCRIPTION))
