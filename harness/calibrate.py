@@ -13,6 +13,7 @@ import math
 import numpy as np
 from scipy.optimize import least_squares
 
+from .errors import HarnessError
 from .replay import SLOCUM, Replayer, inputs, rms
 from .simulate import FlightError
 
@@ -42,7 +43,7 @@ RATE_UNIT = 0.01               # m/s: a residual of 1 is 1 cm/s of depth rate
 PITCH_UNIT = math.radians(1)   # rad: or 1 degree of pitch
 
 
-class CalibrationError(ValueError):
+class CalibrationError(HarnessError, ValueError):
     """The fit could not be made or did not converge."""
 
 

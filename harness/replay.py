@@ -10,9 +10,6 @@ are the recorded times.
 """
 
 import math
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -177,23 +174,9 @@ def plot(rec, flown, path, title):
     plt.close(fig)
 
 
-def write_folder(out_dir, files):
-    """files: {name: writer(path)}. Written into a temporary folder beside out_dir, then moved in:
-    a failure leaves no half-written folder."""
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
-    try:
-        for name, writer in files.items():
-            writer(stage / name)
-        out_dir.mkdir(exist_ok=True)
-        for name in files:
-            os.replace(stage / name, out_dir / name)
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
-
-
 def replay_to_folder(rec, params, out_dir, fmu=DEFAULT_FMU):
+    """Fly the recording and write replay.csv, rms.csv and replay.png into the folder out_dir (the command
+    line hands it a temporary folder that replaces its target only when every file is written)."""
     replayer = Replayer(fmu)
     try:
         flown = replayer.fly(rec, params)
@@ -211,8 +194,10 @@ def replay_to_folder(rec, params, out_dir, fmu=DEFAULT_FMU):
             for r in rows:
                 f.write(f"{r['label']},{r['samples']},{r['depth_rate_rms']:.6g},{r['pitch_rms']:.6g}\n")
 
-    write_folder(out_dir, {"replay.csv": write_table, "rms.csv": write_scores,
-                           "replay.png": lambda p: plot(rec, flown, p, f"replay of {Path(rec.source).name}")})
+    out_dir = Path(out_dir)
+    write_table(out_dir / "replay.csv")
+    write_scores(out_dir / "rms.csv")
+    plot(rec, flown, out_dir / "replay.png", f"replay of {Path(rec.source).name}")
     return rows
 
 

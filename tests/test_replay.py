@@ -89,7 +89,8 @@ def test_calibrate_writes_a_parameter_file_that_fly_trim_and_replay_take(amadeus
     assert data["fit"]["fitted"]["K_D0"]["standard_error"] > 0 and data["fit"]["train"] == [0.0, 2000.0]
     assert harness("trim", "--ballast-mass", "1.2", "--params", params).returncode == 0
     fly = harness("fly", "--params", params, "--scenario", "depth", "--target-depth", "10", "--surface-depth", "3",
-                  "--cycles", "1", "--output-dir", tmp_path / "fly")
+                  "--cycles", "1", "--heavy", str(data["neutral_mass"] + 0.2), "--light", str(data["neutral_mass"] - 0.2),
+                  "--output-dir", tmp_path / "fly")
     assert fly.returncode == 0, fly.stderr
     assert harness("replay", AMADEUS, "--params", params, "--output-dir", tmp_path / "r").returncode == 0
 
@@ -148,7 +149,7 @@ def test_a_bad_recording_is_refused_in_one_line_and_nothing_is_written(amadeus, 
     for command in (["replay", path, "--output-dir", out], ["calibrate", path, "--output", out / "p.json"]):
         run = harness(*command)
         assert run.returncode == 1, run.stderr
-        assert run.stderr.startswith(f"harness: {path}: ") and problem in run.stderr, run.stderr
+        assert run.stderr.startswith(f"harness {command[0]}: {path}: ") and problem in run.stderr, run.stderr
         assert len(run.stderr.strip().splitlines()) == 1, run.stderr
         assert "Traceback" not in run.stderr
         assert not out.exists()
