@@ -20,6 +20,10 @@
 #include "fmi3Functions.h"
 #include "model_variables.h"
 
+#define EXPECTED_ERROR fmi3Error
+#define ERROR_NAME "an error"
+#include "expect.h"
+
 #define API3(X)                                                                                                  \
     X(fmi3GetVersion) X(fmi3SetDebugLogging) X(fmi3InstantiateModelExchange) X(fmi3InstantiateCoSimulation)       \
     X(fmi3InstantiateScheduledExecution) X(fmi3FreeInstance) X(fmi3EnterInitializationMode)                       \
@@ -45,9 +49,6 @@ static struct {
 
 /* ------------------------------------------------------------------ logging and expectations */
 
-static int log_count;
-static int last_status;
-static char last_message[1024], last_category[64];
 
 static void logger3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
     (void)env;
@@ -71,36 +72,6 @@ static void logger2(fmi2ComponentEnvironment env, fmi2String name, fmi2Status st
 
 static const fmi2CallbackFunctions callbacks2 = {logger2, NULL, NULL, NULL, NULL};
 
-static int failures;
-
-#define EXPECT(cond, ...)                      \
-    do {                                       \
-        if (!(cond)) {                         \
-            printf("    line %d: ", __LINE__); \
-            printf(__VA_ARGS__);               \
-            printf("\n");                      \
-            failures++;                        \
-        }                                      \
-    } while (0)
-
-#define EXPECT_STATUS(call, expected)                                                                  \
-    do {                                                                                               \
-        int s_ = (int)(call);                                                                          \
-        EXPECT(s_ == (int)(expected), "%s returned %d, expected %d (last message: %s)", #call, s_,    \
-               (int)(expected), last_message);                                                         \
-    } while (0)
-
-/* A rejected call: an error status, and an error message reached the logger. */
-#define EXPECT_REJECTED(call)                                                                          \
-    do {                                                                                               \
-        int before_ = log_count;                                                                       \
-        int s_ = (int)(call);                                                                          \
-        EXPECT(s_ == fmi3Error, "%s returned %d, expected an error", #call, s_);                      \
-        EXPECT(log_count > before_ && last_status == fmi3Error, "%s logged no error message", #call); \
-    } while (0)
-
-#define EXPECT_MESSAGE_CONTAINS(text) \
-    EXPECT(strstr(last_message, text) != NULL, "last message \"%s\" does not mention \"%s\"", last_message, text)
 
 /* ------------------------------------------------------------------ helpers */
 
@@ -650,11 +621,6 @@ static void case_random_call_sequences(void) {
 
 /* ------------------------------------------------------------------ main */
 
-typedef struct {
-    const char *name;
-    void (*run)(void);
-} Case;
-
 static const Case CASES[] = {
     {"null_instance", case_null_instance},
     {"instantiate_rejects_bad_arguments", case_instantiate_rejects_bad_arguments},
@@ -691,25 +657,8 @@ int main(int argc, char **argv) {
 #define LOAD2(name) LOAD(lib2, name)
     API3(LOAD3)
     API2(LOAD2)
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < N_CASES; i++) {
-        int selected = argc == 3;
-        for (int a = 3; a < argc; a++) {
-            if (strcmp(argv[a], "list") == 0) {
-                printf("%s\n", CASES[i].name);
-                continue;
-            }
-            if (strcmp(argv[a], CASES[i].name) == 0) selected = 1;
-        }
-        if (!selected) continue;
-        int before = failures;
-        CASES[i].run();
-        printf("%s %s\n", failures == before ? "PASS" : "FAIL", CASES[i].name);
-        if (failures == before) passed++;
-        else failed++;
-    }
+    int status = run_cases(CASES, N_CASES, argc, argv, 3);
     dlclose(lib3);
     dlclose(lib2);
-    if (passed + failed > 0) printf("%d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return status;
 }

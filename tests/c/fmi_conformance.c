@@ -18,6 +18,10 @@
 #include "fmi2Functions.h"
 #include "model_variables.h"
 
+#define EXPECTED_ERROR fmi2Error
+#define ERROR_NAME "fmi2Error"
+#include "expect.h"
+
 /* ------------------------------------------------------------------ the API, loaded */
 
 #define API_FUNCTIONS(X)                                                                                         \
@@ -42,10 +46,6 @@ static Api api;
 
 /* ------------------------------------------------------------------ logging and expectations */
 
-static int log_count;
-static fmi2Status last_status;
-static char last_message[1024], last_category[64];
-
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
                    fmi2String message, ...) {
     (void)env;
@@ -55,7 +55,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     vsnprintf(last_message, sizeof last_message, message, args);
     va_end(args);
     snprintf(last_category, sizeof last_category, "%s", category ? category : "");
-    last_status = status;
+    last_status = (int)status;
     log_count++;
 }
 
@@ -67,37 +67,6 @@ static void silent_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Sta
 static const fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
 static const fmi2CallbackFunctions silent_callbacks = {silent_logger, NULL, NULL, NULL, NULL};
 
-static int failures;
-
-#define EXPECT(cond, ...)                                        \
-    do {                                                         \
-        if (!(cond)) {                                           \
-            printf("    line %d: ", __LINE__);                   \
-            printf(__VA_ARGS__);                                 \
-            printf("\n");                                        \
-            failures++;                                          \
-        }                                                        \
-    } while (0)
-
-#define EXPECT_STATUS(call, expected)                                                        \
-    do {                                                                                     \
-        fmi2Status s_ = (call);                                                              \
-        EXPECT(s_ == (expected), "%s returned %d, expected %d (last message: %s)", #call,    \
-               (int)s_, (int)(expected), last_message);                                      \
-    } while (0)
-
-/* A rejected call: fmi2Error, and an error message reached the logger. */
-#define EXPECT_REJECTED(call)                                                                \
-    do {                                                                                     \
-        int before_ = log_count;                                                             \
-        fmi2Status s_ = (call);                                                              \
-        EXPECT(s_ == fmi2Error, "%s returned %d, expected fmi2Error", #call, (int)s_);      \
-        EXPECT(log_count > before_ && last_status == fmi2Error,                              \
-               "%s logged no error message", #call);                                         \
-    } while (0)
-
-#define EXPECT_MESSAGE_CONTAINS(text) \
-    EXPECT(strstr(last_message, text) != NULL, "last message \"%s\" does not mention \"%s\"", last_message, text)
 
 /* ------------------------------------------------------------------ helpers */
 
@@ -893,11 +862,6 @@ static void case_random_call_sequences(void) {
 
 /* ------------------------------------------------------------------ main */
 
-typedef struct {
-    const char *name;
-    void (*run)(void);
-} Case;
-
 static const Case CASES[] = {
     {"null_instance", case_null_instance},
     {"instantiate_rejects_bad_arguments", case_instantiate_rejects_bad_arguments},
@@ -942,29 +906,7 @@ int main(int argc, char **argv) {
     }
     API_FUNCTIONS(LOAD)
 #undef LOAD
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < N_CASES; i++) {
-        int selected = argc == 2;
-        for (int a = 2; a < argc; a++) {
-            if (strcmp(argv[a], "list") == 0) {
-                printf("%s\n", CASES[i].name);
-                continue;
-            }
-            if (strcmp(argv[a], CASES[i].name) == 0) selected = 1;
-        }
-        if (!selected) continue;
-        int before = failures;
-        CASES[i].run();
-        if (failures == before) {
-            printf("PASS %s\n", CASES[i].name);
-            passed++;
-        } else {
-            printf("FAIL %s\n", CASES[i].name);
-            failed++;
-        }
-    }
+    int status = run_cases(CASES, N_CASES, argc, argv, 2);
     dlclose(lib);
-    if (passed + failed == 0) return argc > 2 && strcmp(argv[2], "list") == 0 ? 0 : 2;
-    printf("%d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return status;
 }
