@@ -182,3 +182,45 @@ def test_the_fmi3_model_structure_is_the_fmi2_one_by_value_reference(fmu):
             got.append((int(u.get("valueReference")), known))
         assert got == expected, section
     assert any(2000 + k in (known or {}) for k in inputs for _, known in got)
+
+
+def test_the_fmi3_controller_refuses_what_the_fmi2_one_does(fmu):
+    """Through fmpy's FMI 3.0 classes: a bad parameter, an output set, a parameter after initialization,
+    FMU state and model exchange are refused with a reason through the log callback; a step works."""
+    from fmpy import extract
+    from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3Error
+    path = FMI3 / "BallastController.fmu"
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    folder = extract(str(path))
+    messages = []
+
+    def log(env, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    def refused(call, text):
+        del messages[:]
+        with pytest.raises(Exception):
+            call()
+        assert messages and messages[-1][0] == fmi3Error and text in messages[-1][2], messages
+
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier="BallastController")
+    slave.instantiate(logMessage=log)
+    refused(lambda: slave.setFloat64([vr["heavy_mass"]], [-1.0]), "is not a finite number in")
+    refused(lambda: slave.setFloat64([vr["ballast_command"]], [1.0]), "not an input or a parameter")
+    slave.enterInitializationMode(startTime=0.0)
+    slave.setFloat64([vr["target_depth"]], [1.0])
+    refused(slave.exitInitializationMode, "must be deeper than surface_depth")
+    slave.setFloat64([vr["target_depth"]], [40.0])
+    slave.exitInitializationMode()
+    refused(lambda: slave.setFloat64([vr["target_depth"]], [20.0]), "fixed parameter")
+    refused(slave.getFMUState, "canGetAndSetFMUState is false")
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0)
+    assert slave.getFloat64([vr["ballast_command"]]) == [2.2]
+    slave.terminate()
+    slave.freeInstance()
+    model = FMU3Model(guid=md.guid, unzipDirectory=folder, modelIdentifier="BallastController")
+    del messages[:]
+    with pytest.raises(Exception):
+        model.instantiate(logMessage=log)
+    assert messages and "co-simulation only" in messages[-1][2]
