@@ -18,7 +18,9 @@ static const double A71 = 35.0 / 384, A73 = 500.0 / 1113, A74 = 125.0 / 192, A75
 /* Difference between the 5th and the embedded 4th order weights. */
 static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200,
                     E6 = 22.0 / 525, E7 = -1.0 / 40;
-static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.04;
+/* beta = 0.2 / 4.75 (Hairer's 0.04, rounded so that the PI exponent 0.2 - 0.75 beta is 4 beta: one
+ * pow per step gives both err^beta and err^(0.2 - 0.75 beta)). */
+static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.2 / 4.75, ERR_OLD_MIN = 1e-4;
 /* Hairer's DOPRI5 calls a step stiff when h |lambda| > 3.25, its real stability boundary being
  * near 3.3; for the glider's complex heave-pitch pair the controller settles near h |lambda| = 3,
  * so a step above 2.8 is one held by stability. */
@@ -185,7 +187,10 @@ static int invert_w(OdeSolver *s, double h) {
             for (int j = k + 1; j < n; j++) lu[i][j] -= m * lu[k][j];
         }
     }
-    for (int col = 0; col < ODE_DIM; col++) {  /* W^-1 e_col */
+    memset(s->w_inverse, 0, sizeof s->w_inverse);
+    for (int z = 0; z < n_passive; z++) s->w_inverse[passive[z]][passive[z]] = 1.0;  /* W e_z = e_z */
+    for (int a = 0; a < n; a++) {  /* W^-1 e_col for the active columns */
+        int col = active[a];
         double b[ODE_DIM] = {0}, x[ODE_DIM];
         b[col] = 1.0;
         for (int i = 0; i < n; i++) x[i] = b[active[i]];
@@ -377,10 +382,11 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             landing = 1;
         }
         double t_new = landing ? target : t + h;
-        double err, h_lambda = 0.0, fac;
+        double err, h_lambda = 0.0, fac, err_beta = 1.0;
         if (s->method == ODE_DOPRI5) {
             err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda);
-            double fac11 = isfinite(err) ? pow(err, 0.2 - 0.75 * BETA) : 1.0 / FAC_MIN;
+            err_beta = isfinite(err) ? pow(err, BETA) : 1.0;
+            double fac11 = isfinite(err) ? (err_beta * err_beta) * (err_beta * err_beta) : 1.0 / FAC_MIN;
             /* PI control: h_new = h * safety * err^-(0.2-0.75 beta) * err_old^beta; rejected: I only */
             fac = err <= 1.0 ? fmax(FAC_MIN, fmin(FAC_MAX, SAFETY * s->err_old_beta / fac11))
                              : 1.0 / fmin(1.0 / FAC_MIN, fac11 / SAFETY);
@@ -440,8 +446,8 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         double h_new = h * (rejected_last ? fmin(fac, 1.0) : fac);
         if (s->method == ODE_DOPRI5 && !landing) {
             /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
-            s->err_old = fmax(err, 1e-4);
-            s->err_old_beta = pow(s->err_old, BETA);
+            s->err_old = fmax(err, ERR_OLD_MIN);
+            s->err_old_beta = err >= ERR_OLD_MIN ? err_beta : pow(ERR_OLD_MIN, BETA);
         }
         t = t_new;
         memcpy(y, ynew, sizeof ynew);
