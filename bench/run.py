@@ -2,7 +2,11 @@
 
 Every figure comes from this one run, on this machine: a Markdown table on stdout and
 bench/results.json. The mission is the paper's saw-tooth (harness/schedules.py) for one simulated
-hour at a 1 s communication step and the default tolerance, unless a row says otherwise.
+hour at a 1 s communication step and the default tolerance, unless a row says otherwise; the
+saturating trapezoid (150 s holds, 30 s ramps the 0.05 kg/s pump cannot follow) is flown beside it
+at the C level and in the work-precision table. Position errors are against references integrated
+independently (scipy, DOP853 at 1e-12) piece by piece between the schedule's corners and the
+pump's switching points (bench/scipy_baseline.py: fly_kinks_located).
 """
 
 import argparse
@@ -23,6 +27,8 @@ sys.path.insert(0, str(REPO / "bench"))
 
 from harness import fly  # noqa: E402
 from harness.schedules import PaperSchedule  # noqa: E402
+
+SCHEDULES = {"paper": PaperSchedule(), "trapezoid": PaperSchedule(dive_hold=150, climb_hold=150, ramp=30)}
 
 import scipy_baseline  # noqa: E402
 
@@ -57,9 +63,9 @@ def build_null_fmu():
     return folder
 
 
-def c_flight(driver, stop_time=HOUR, step=1.0, tolerance=0.0, repeat=5, trajectory=None):
+def c_flight(driver, stop_time=HOUR, step=1.0, tolerance=0.0, repeat=5, trajectory=None, schedule="paper"):
     command = [str(driver), str(REPO / "build/fmu/binaries/linux64/Glider.so"), "--stop-time", repr(stop_time),
-               "--step", repr(step), "--tolerance", repr(tolerance), "--repeat", str(repeat)]
+               "--step", repr(step), "--tolerance", repr(tolerance), "--repeat", str(repeat), "--schedule", schedule]
     if trajectory:
         command += ["--trajectory", str(trajectory)]
     return json.loads(subprocess.run(command, capture_output=True, text=True, check=True).stdout)
@@ -68,6 +74,28 @@ def c_flight(driver, stop_time=HOUR, step=1.0, tolerance=0.0, repeat=5, trajecto
 def read_trajectory(path):
     data = np.genfromtxt(path, delimiter=",", names=True)
     return data["x"], data["z"]
+
+
+def instructions(driver, schedule):
+    """Instructions of one 1 h flight at the C level (valgrind's callgrind): steadier than wall time
+    on a shared machine. None without valgrind."""
+    if not shutil.which("valgrind"):
+        return None
+    out = BUILD / f"callgrind.{schedule}"
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", str(driver),
+                    str(REPO / "build/fmu/binaries/linux64/Glider.so"), "--repeat", "1", "--schedule", schedule],
+                   check=True, capture_output=True)
+    for line in out.read_text().splitlines():
+        if line.startswith(("summary:", "totals:")):
+            return int(line.split()[1])
+    return None
+
+
+def reference(schedule_name, stop_time=HOUR, rtol=1e-12):
+    schedule = SCHEDULES[schedule_name]
+    _, y = scipy_baseline.fly_kinks_located(schedule, stop_time, [t for t, _ in schedule.corners(stop_time)],
+                                            rtol=rtol, atol=rtol)
+    return y[:, 0], y[:, 1]
 
 
 def best_time(function, repeat):
@@ -109,11 +137,16 @@ def main():
     results = dict(machine=machine(), mission="paper saw-tooth, 1 simulated hour, 1 s communication step, "
                                               "default tolerance unless stated")
 
-    # 1. C level
-    c = c_flight(driver, repeat=repeat * 3)
-    c["simulated_seconds_per_wall_second"] = HOUR / c["wall_time"]
-    c["ns_per_evaluation"] = 1e9 * c["wall_time"] / c["rhs_evaluations"]
-    results["c_level"] = c
+    # 1. C level, both schedules
+    c_level = {}
+    for name in SCHEDULES:
+        c = c_flight(driver, repeat=repeat * 3, schedule=name)
+        c["simulated_seconds_per_wall_second"] = HOUR / c["wall_time"]
+        c["ns_per_evaluation"] = 1e9 * c["wall_time"] / c["rhs_evaluations"]
+        c["instructions"] = instructions(driver, name)
+        c_level[name] = c
+    results["c_level"] = c_level
+    c = c_level["paper"]
 
     # 2. fmpy level: the harness's loop (every output read at every step), real and null FMU
     fmpy_rows = []
@@ -127,21 +160,31 @@ def main():
     results["fmpy_level"] = fmpy_rows
     fmpy_1s = next(r for r in fmpy_rows if r["step"] == 1.0)
 
-    # 4. work-precision (C level), and the reference every accuracy figure is measured against
-    reference_path = BUILD / "reference.csv"
-    c_flight(driver, tolerance=1e-13, repeat=1, trajectory=reference_path)
-    x_ref, z_ref = read_trajectory(reference_path)
+    # 4. work-precision (C level) of both schedules against their independent references
+    refs, reference_accuracy = {}, {}
+    for name in SCHEDULES:
+        refs[name] = reference(name)
+        x_check, z_check = reference(name, rtol=1e-11)
+        reference_accuracy[name] = position_error(x_check, z_check, *refs[name])  # 1e-11 against 1e-12
+    results["reference_accuracy"] = reference_accuracy
+    x_ref, z_ref = refs["paper"]
     work_precision = []
     for tolerance in [10.0 ** -k for k in range(4, 13)]:
-        path = BUILD / "trajectory.csv"
-        run = c_flight(driver, tolerance=tolerance, repeat=repeat, trajectory=path)
-        x, z = read_trajectory(path)
-        work_precision.append(dict(tolerance=tolerance, max_position_error=position_error(x, z, x_ref, z_ref),
-                                   wall_time=run["wall_time"], rhs_evaluations=run["rhs_evaluations"]))
+        row = dict(tolerance=tolerance)
+        for name in SCHEDULES:
+            path = BUILD / "trajectory.csv"
+            run = c_flight(driver, tolerance=tolerance, repeat=repeat, trajectory=path, schedule=name)
+            x, z = read_trajectory(path)
+            row[name] = dict(max_position_error=position_error(x, z, *refs[name]),
+                             error_over_1000_s=position_error(x[:1001], z[:1001], refs[name][0][:1001],
+                                                              refs[name][1][:1001]),
+                             wall_time=run["wall_time"], rhs_evaluations=run["rhs_evaluations"])
+        work_precision.append(row)
     results["work_precision"] = work_precision
     from harness.fmu import parameter_defaults
     default_tolerance = parameter_defaults()["tolerance"]
-    default = min(work_precision, key=lambda w: abs(np.log(w["tolerance"] / default_tolerance)))
+    default_row = min(work_precision, key=lambda w: abs(np.log(w["tolerance"] / default_tolerance)))
+    default = default_row["paper"]
 
     # 3. SciPy baseline at equal accuracy: the loosest rtol whose error is no larger than ours
     baseline = []
@@ -173,7 +216,11 @@ def main():
     results["scaling"] = scaling
 
     results["targets"] = dict(
-        c_level_1e6_simulated_seconds_per_second=c["simulated_seconds_per_wall_second"] >= 1e6,
+        **{"c_level_1.2e6_simulated_seconds_per_second_paper":
+           c_level["paper"]["simulated_seconds_per_wall_second"] >= 1.2e6,
+           "c_level_1.2e6_simulated_seconds_per_second_trapezoid":
+           c_level["trapezoid"]["simulated_seconds_per_wall_second"] >= 1.2e6},
+        trapezoid_error_over_1000_s_below_1e_6_m=default_row["trapezoid"]["error_over_1000_s"] <= 1e-6,
         fmu_at_most_a_quarter_of_fmpy_run_at_1s=fmpy_1s["fmu_share"] <= 0.25,
         fmpy_20x_faster_than_scipy=all(b["ratio_to_fmpy_1s"] >= 20 for b in baseline),
         default_tolerance_error_below_1e_6_m=default["max_position_error"] < 1e-6,
@@ -183,28 +230,39 @@ def main():
 
 
 def markdown(r):
-    m, c = r["machine"], r["c_level"]
+    m, cl = r["machine"], r["c_level"]
     lines = [f"Measured on {m['cpu']} ({m['cores']} cores), {m['compiler']}, Python {m['python']}.", "",
-             "| C level (FMI 2.0 API, no Python) | |", "|---|---|",
-             f"| wall time for 1 h | {c['wall_time'] * 1e3:.2f} ms |",
-             f"| simulated seconds per wall second | {c['simulated_seconds_per_wall_second']:.3g} |",
-             f"| integrator steps (of them Rosenbrock) | {c['integrator_steps']:.0f} ({c['stiff_steps']:.0f}) |",
-             f"| right-hand-side evaluations | {c['rhs_evaluations']:.0f} |",
-             f"| ns per evaluation (whole run / evaluations) | {c['ns_per_evaluation']:.0f} |", "",
-             "| communication step | fmpy run (harness loop) | same loop, null FMU | FMU's share | C level |",
-             "|---|---|---|---|---|"]
-    for row in r["fmpy_level"]:
-        lines.append(f"| {row['step']:g} s | {row['fmpy_wall_time'] * 1e3:.1f} ms | {row['null_fmu_wall_time'] * 1e3:.1f} ms "
-                     f"| {row['fmu_share']:.1%} | {row['c_level_wall_time'] * 1e3:.2f} ms |")
+             "| C level (FMI 2.0 API, no Python), 1 h | paper saw-tooth | saturating trapezoid |", "|---|---|---|"]
+
+    def row(label, fmt):
+        lines.append(f"| {label} | " + " | ".join(fmt(cl[n]) for n in ("paper", "trapezoid")) + " |")
+
+    row("wall time for 1 h", lambda c: f"{c['wall_time'] * 1e3:.2f} ms")
+    row("simulated seconds per wall second", lambda c: f"{c['simulated_seconds_per_wall_second']:.3g}")
+    row("instructions (callgrind)", lambda c: f"{c['instructions'] / 1e6:.1f} M" if c["instructions"] else "n/a")
+    row("integrator steps (of them Rosenbrock)", lambda c: f"{c['integrator_steps']:.0f} ({c['stiff_steps']:.0f})")
+    row("right-hand-side evaluations", lambda c: f"{c['rhs_evaluations']:.0f}")
+    row("ns per evaluation (whole run / evaluations)", lambda c: f"{c['ns_per_evaluation']:.0f}")
+    lines += ["", "| communication step | fmpy run (harness loop) | same loop, null FMU | FMU's share | C level |",
+              "|---|---|---|---|---|"]
+    for row_ in r["fmpy_level"]:
+        lines.append(f"| {row_['step']:g} s | {row_['fmpy_wall_time'] * 1e3:.1f} ms | {row_['null_fmu_wall_time'] * 1e3:.1f} ms "
+                     f"| {row_['fmu_share']:.1%} | {row_['c_level_wall_time'] * 1e3:.2f} ms |")
     lines += ["", "| SciPy baseline (numpy + solve_ivp) | rtol = atol | position error | evaluations | wall time | ÷ fmpy run at 1 s |",
               "|---|---|---|---|---|---|"]
     for b in r["scipy_baseline"]:
         lines.append(f"| {b['method']} | {b['rtol']:.1e} | {b['max_position_error']:.2e} m | {b['rhs_evaluations']} "
                      f"| {b['wall_time']:.2f} s | {b['ratio_to_fmpy_1s']:.0f}× |")
-    lines += ["", "| tolerance | max position error over 1 h | C-level wall time | evaluations |", "|---|---|---|---|"]
+    acc = r["reference_accuracy"]
+    lines += ["", f"Position errors over 1 h (and, for the trapezoid, its first 1000 s) against the references "
+                  f"(which agree with their own 1e-11 runs to {acc['paper']:.1e} m and {acc['trapezoid']:.1e} m):", "",
+              "| tolerance | paper: error | evaluations | wall time | trapezoid: error | over 1000 s | evaluations | wall time |",
+              "|---|---|---|---|---|---|---|---|"]
     for w in r["work_precision"]:
-        lines.append(f"| {w['tolerance']:.0e} | {w['max_position_error']:.2e} m | {w['wall_time'] * 1e3:.2f} ms "
-                     f"| {w['rhs_evaluations']:.0f} |")
+        p, t = w["paper"], w["trapezoid"]
+        lines.append(f"| {w['tolerance']:.0e} | {p['max_position_error']:.2e} m | {p['rhs_evaluations']:.0f} "
+                     f"| {p['wall_time'] * 1e3:.2f} ms | {t['max_position_error']:.2e} m | {t['error_over_1000_s']:.2e} m "
+                     f"| {t['rhs_evaluations']:.0f} | {t['wall_time'] * 1e3:.2f} ms |")
     lines += ["", "| mission | C-level wall time | per simulated hour | peak memory |", "|---|---|---|---|"]
     for s in r["scaling"]:
         lines.append(f"| {s['hours']} h | {s['wall_time'] * 1e3:.1f} ms | {s['wall_time_per_hour'] * 1e3:.2f} ms "

@@ -18,9 +18,7 @@ static const double A71 = 35.0 / 384, A73 = 500.0 / 1113, A74 = 125.0 / 192, A75
 /* Difference between the 5th and the embedded 4th order weights. */
 static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200,
                     E6 = 22.0 / 525, E7 = -1.0 / 40;
-/* beta = 0.2 / 4.75 (Hairer's 0.04, rounded so that the PI exponent 0.2 - 0.75 beta is 4 beta: one
- * pow per step gives both err^beta and err^(0.2 - 0.75 beta)). */
-static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.2 / 4.75, ERR_OLD_MIN = 1e-4;
+static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.04, ERR_OLD_MIN = 1e-4;
 /* Hairer's DOPRI5 calls a step stiff when h |lambda| > 3.25, its real stability boundary being
  * near 3.3; for the glider's complex heave-pitch pair the controller settles near h |lambda| = 3,
  * so a step above 2.8 is one held by stability. */
@@ -382,11 +380,10 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             landing = 1;
         }
         double t_new = landing ? target : t + h;
-        double err, h_lambda = 0.0, fac, err_beta = 1.0;
+        double err, h_lambda = 0.0, fac;
         if (s->method == ODE_DOPRI5) {
             err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda);
-            err_beta = isfinite(err) ? pow(err, BETA) : 1.0;
-            double fac11 = isfinite(err) ? (err_beta * err_beta) * (err_beta * err_beta) : 1.0 / FAC_MIN;
+            double fac11 = isfinite(err) ? pow(err, 0.2 - 0.75 * BETA) : 1.0 / FAC_MIN;
             /* PI control: h_new = h * safety * err^-(0.2-0.75 beta) * err_old^beta; rejected: I only */
             fac = err <= 1.0 ? fmax(FAC_MIN, fmin(FAC_MAX, SAFETY * s->err_old_beta / fac11))
                              : 1.0 / fmin(1.0 / FAC_MIN, fac11 / SAFETY);
@@ -447,7 +444,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         if (s->method == ODE_DOPRI5 && !landing) {
             /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
             s->err_old = fmax(err, ERR_OLD_MIN);
-            s->err_old_beta = err >= ERR_OLD_MIN ? err_beta : pow(ERR_OLD_MIN, BETA);
+            s->err_old_beta = pow(s->err_old, BETA);
         }
         t = t_new;
         memcpy(y, ynew, sizeof ynew);

@@ -25,12 +25,16 @@ def c_driver(fmu, tmp_path_factory):
     return exe
 
 
-@pytest.mark.parametrize("step", [1.0, 10.0])
-def test_c_driver_flies_the_same_mission_as_fmpy(c_driver, step):
+SCHEDULES = {"paper": PaperSchedule(), "trapezoid": PaperSchedule(dive_hold=150, climb_hold=150, ramp=30)}
+
+
+@pytest.mark.parametrize("step, schedule", [(1.0, "paper"), (10.0, "paper"), (1.0, "trapezoid")])
+def test_c_driver_flies_the_same_mission_as_fmpy(c_driver, step, schedule):
     run = subprocess.run([str(c_driver), str(REPO / "build/fmu/binaries/linux64/Glider.so"), "--stop-time", "3600",
-                          "--step", str(step), "--repeat", "1"], capture_output=True, text=True, check=True)
+                          "--step", str(step), "--repeat", "1", "--schedule", schedule],
+                         capture_output=True, text=True, check=True)
     c = json.loads(run.stdout)
-    ours = fly(PaperSchedule(), 3600, step)
+    ours = fly(SCHEDULES[schedule], 3600, step)
     for name in ("x", "z", "theta", "speed", "integrator_steps", "rhs_evaluations", "stiff_steps"):
         assert c[name] == ours[name][-1], name  # the same binary, the same calls: bit for bit
     assert c["x"] > 1000 and c["rhs_evaluations"] > 0
@@ -44,3 +48,17 @@ def test_scipy_baseline_is_the_same_model(fmu):
     for i, name in enumerate(("x", "z", "theta")):
         np.testing.assert_allclose(theirs.y[i], ours[name], rtol=0, atol=1e-7, err_msg=name)
     np.testing.assert_allclose(theirs.y[6], ours["tank_mass"], rtol=0, atol=1e-9)
+
+
+def test_the_kinks_located_reference_is_the_same_model_and_converged(fmu):
+    """The benchmark's references (scipy, piecewise between the kinks) agree with the FMU at a tight
+    tolerance and with themselves at a looser one."""
+    trapezoid = SCHEDULES["trapezoid"]
+    corners = [t for t, _ in trapezoid.corners(600)]
+    _, tight = scipy_baseline.fly_kinks_located(trapezoid, 600, corners, rtol=1e-12, atol=1e-12)
+    _, loose = scipy_baseline.fly_kinks_located(trapezoid, 600, corners, rtol=1e-10, atol=1e-10)
+    ours = fly(trapezoid, 600, 1.0, dict(tolerance=1e-11))
+    assert np.max(np.abs(tight[:, :2] - loose[:, :2])) < 1e-8
+    for i, name in enumerate(("x", "z", "theta")):
+        np.testing.assert_allclose(tight[:, i], ours[name], rtol=0, atol=1e-9, err_msg=name)
+    np.testing.assert_allclose(tight[:, 6], ours["tank_mass"], rtol=0, atol=1e-10)
