@@ -23,7 +23,9 @@
 
 /* The dimension is fixed at compile time so that the stage loops unroll. */
 #define ODE_DIM GLIDER_N_STATES
+#ifndef ODE_N_SWITCHES /* tests/c/ode_kinks.c sets its own */
 #define ODE_N_SWITCHES GLIDER_N_SWITCHES
+#endif
 
 /* The right-hand side on one branch: side[i] (+1 or -1) says on which side of switching function
  * i's zero to evaluate f, continued smoothly past the zero, so that f is smooth within a step. */

@@ -102,3 +102,26 @@ def test_the_saturating_trapezoid_is_as_exact_as_the_tolerance(fmu):
 def trapezoid_corners(schedule, stop_time):
     """The times where the schedule's slope jumps."""
     return [t for t, _ in schedule.corners(stop_time)]
+
+
+def test_the_integrator_lands_on_every_kink_of_two_rate_limits(tmp_path):
+    """tests/c/ode_kinks.c: two lags behind ramps too steep for their rate limits (four switching
+    functions, as the pump's and a second limit of the same kind give) against the exact solution.
+    With the kinks located the error follows the tolerance; stepping across them it does not."""
+    import subprocess
+    repo = Path(__file__).resolve().parent.parent
+    exe = tmp_path / "ode_kinks"
+    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-DODE_N_SWITCHES=4",
+                    "-I", str(repo / "fmu_src"), str(repo / "tests/c/ode_kinks.c"), str(repo / "fmu_src/ode.c"),
+                    "-o", str(exe), "-lm"], check=True)
+
+    def run(tol, *mode):
+        error, kinks, evaluations = subprocess.run([str(exe), repr(tol), *mode], capture_output=True, text=True,
+                                                   check=True).stdout.split()
+        return float(error), int(kinks)
+
+    for tol in (1e-6, 1e-8, 1e-10):
+        error, kinks = run(tol)
+        assert kinks == 4 and error < 3 * tol, (tol, error, kinks)
+    plain, _ = run(1e-6, "plain")
+    assert plain > 100 * run(1e-6)[0]

@@ -1,0 +1,90 @@
+/*
+ * The integrator on a problem with two rate limits of the glider's kind and an exact solution:
+ * two first-order lags m_k' = clamp((c_k(t) - m_k)/tau_k, -r_k, +r_k) behind ramps too steep for
+ * them (so each saturates and unsaturates), four switching functions, and five decaying
+ * components y' = -y. Built with -DODE_N_SWITCHES=4: adding a second limit is two more switching
+ * functions and its branch in the right-hand side, nothing in ode.c.
+ *
+ * usage: ode_kinks TOLERANCE [plain]   prints: max error, kinks located, evaluations
+ * ("plain": the clamps evaluated as they are and no switching functions, steps straddle the kinks)
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ode.h"
+
+typedef struct {
+    double c0, c1, t_a, t_b, tau, r;  /* command c0 until t_a, ramp to c1 at t_b, rate limit r */
+} Channel;
+
+static const Channel CH[2] = {{0.56, 2.2, 5.0, 35.0, 2.0, 0.05}, {3.0, 1.0, 12.0, 22.0, 1.5, 0.12}};
+
+static double command(const Channel *c, double t) {
+    if (t < c->t_a) return c->c0;
+    if (t >= c->t_b) return c->c1;
+    return c->c0 + (c->c1 - c->c0) * (t - c->t_a) / (c->t_b - c->t_a);
+}
+
+/* The exact m(t), m(0) = c0, for a ramp that saturates the limit before it ends. */
+static double exact(const Channel *c, double t) {
+    double a = (c->c1 - c->c0) / (c->t_b - c->t_a), s = a > 0 ? 1.0 : -1.0, A = fabs(a);
+    if (t <= c->t_a) return c->c0;
+    double t_s = c->t_a + c->tau * log(1.0 / (1.0 - c->r / A));  /* saturates */
+    if (t <= t_s) return c->c0 + a * (t - c->t_a) - a * c->tau * (1.0 - exp(-(t - c->t_a) / c->tau));
+    double m_s = c->c0 + a * (t_s - c->t_a) - a * c->tau * (1.0 - exp(-(t_s - c->t_a) / c->tau));
+    double m_b = m_s + s * c->r * (c->t_b - t_s);
+    double t_e = c->t_b + (fabs(c->c1 - m_b) - c->r * c->tau) / c->r;  /* unsaturates */
+    if (t <= t_e) return m_s + s * c->r * (t - t_s);
+    return c->c1 - s * c->r * c->tau * exp(-(t - t_e) / c->tau);
+}
+
+static int plain;
+
+static double flow(const Channel *c, double t, double m, const signed char *side) {
+    double u = (command(c, t) - m) / c->tau;
+    if (plain || !side[0]) return u > c->r ? c->r : u < -c->r ? -c->r : u;
+    if (side[0] > 0) return c->r;
+    if (side[1] < 0) return -c->r;
+    return u;
+}
+
+static void rhs(void *ctx, const signed char *side, double t, const double *y, double *dy) {
+    (void)ctx;
+    for (int i = 0; i < ODE_DIM; i++) dy[i] = -y[i];
+    dy[0] = flow(&CH[0], t, y[0], side);
+    dy[1] = flow(&CH[1], t, y[1], side + 2);
+}
+
+static void switching(void *ctx, double t, const double *y, double *g) {
+    (void)ctx;
+    for (int k = 0; k < 2; k++) {
+        double u = (command(&CH[k], t) - y[k]) / CH[k].tau;
+        g[2 * k] = u - CH[k].r;
+        g[2 * k + 1] = u + CH[k].r;
+    }
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) return 2;
+    double tol = atof(argv[1]);
+    plain = argc > 2 && !strcmp(argv[2], "plain");
+    OdeSolver s;
+    ode_init(&s, tol, tol);
+    double y[ODE_DIM], t = 0.0, worst = 0.0;
+    for (int i = 0; i < ODE_DIM; i++) y[i] = 1.0;
+    y[0] = CH[0].c0;
+    y[1] = CH[1].c0;
+    for (int step = 0; step < 80; step++) {  /* 1 s calls; the ramps' corners fall on them */
+        double t_end = step + 1.0;
+        int corner = 0;
+        for (int k = 0; k < 2; k++) corner |= t == CH[k].t_a || t == CH[k].t_b;
+        if (ode_integrate(&s, rhs, plain ? NULL : switching, NULL, &t, y, t_end, 100000, !corner, 0) != ODE_OK)
+            return 1;
+        for (int k = 0; k < 2; k++) worst = fmax(worst, fabs(y[k] - exact(&CH[k], t)));
+        for (int i = 2; i < ODE_DIM; i++) worst = fmax(worst, fabs(y[i] - exp(-t)));
+    }
+    printf("%.3e %ld %ld\n", worst, s.kinks, s.rhs_evals);
+    return 0;
+}
