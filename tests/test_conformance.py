@@ -3,6 +3,7 @@ calls): one test per rule, then the whole driver under AddressSanitizer + UBSan 
 
 import os
 import subprocess
+import sys
 
 import pytest
 
@@ -73,3 +74,17 @@ def test_all_rules_under_valgrind_memcheck_on_the_packaged_binary(driver):
                  env={"RANDOM_CALLS": "20000"})
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     assert f"{len(CHECKED_CASES)} passed, 0 failed" in result.stdout
+
+
+@pytest.mark.parametrize("start_values, reads", [
+    (["tolerance", "0"], "[ERROR] fmi2SetReal: tolerance = 0 is outside its range [1e-13, 0.1]"),
+    (["max_integrator_steps", "3"], "the integrator needed more steps than allowed for this communication step"),
+    (["m_h", "1e300"], "the states are outside the range the model can evaluate"),
+])
+def test_fmpy_command_line_user_reads_the_cause(fmu, start_values, reads):
+    """fmpy reports only 'fmi2DoStep failed with status 2'; the FMU's own message must say why, with the
+    debug categories left as they are (off)."""
+    result = run([sys.executable, "-m", "fmpy", "simulate", fmu, "--stop-time", "10",
+                  "--start-values", *start_values], timeout=120)
+    assert result.returncode != 0
+    assert reads in result.stdout + result.stderr, result.stdout[-2000:] + result.stderr[-2000:]
