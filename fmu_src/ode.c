@@ -380,10 +380,12 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             landing = 1;
         }
         double t_new = landing ? target : t + h;
-        double err, h_lambda = 0.0, fac;
+        double err, h_lambda = 0.0, fac, log_err = 0.0;
         if (s->method == ODE_DOPRI5) {
             err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda);
-            double fac11 = isfinite(err) ? pow(err, 0.2 - 0.75 * BETA) : 1.0 / FAC_MIN;
+            /* one log gives both powers of err the controller needs (pow is twice as dear as exp) */
+            log_err = isfinite(err) && err > 0.0 ? log(err) : 0.0;
+            double fac11 = isfinite(err) ? (err > 0.0 ? exp((0.2 - 0.75 * BETA) * log_err) : 0.0) : 1.0 / FAC_MIN;
             /* PI control: h_new = h * safety * err^-(0.2-0.75 beta) * err_old^beta; rejected: I only */
             fac = err <= 1.0 ? fmax(FAC_MIN, fmin(FAC_MAX, SAFETY * s->err_old_beta / fac11))
                              : 1.0 / fmin(1.0 / FAC_MIN, fac11 / SAFETY);
@@ -444,7 +446,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         if (s->method == ODE_DOPRI5 && !landing) {
             /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
             s->err_old = fmax(err, ERR_OLD_MIN);
-            s->err_old_beta = pow(s->err_old, BETA);
+            s->err_old_beta = err >= ERR_OLD_MIN ? exp(BETA * log_err) : pow(ERR_OLD_MIN, BETA);
         }
         t = t_new;
         memcpy(y, ynew, sizeof ynew);
