@@ -318,7 +318,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
 static fmi2Status not_finite(Instance *inst, const char *function, const char *name, double value) {
     fmi2Status status = inst->host.type == fmi2ModelExchange ? fmi2Error : fmi2Discard;
     log_message(inst, status, status == fmi2Error ? LOG_ERROR : LOG_DISCARD,
-                "%s: %s is %g at t = %.17g s: the states are outside the range the model can evaluate", function,
+                "%s: %s is %g at t = %.17g s: the states and parameters are outside the range the model can evaluate", function,
                 name, value, inst->core.time);
     return status;
 }

@@ -79,7 +79,7 @@ def test_all_rules_under_valgrind_memcheck_on_the_packaged_binary(driver):
 @pytest.mark.parametrize("start_values, reads", [
     (["tolerance", "0"], "[ERROR] fmi2SetReal: tolerance = 0 is outside its range [1e-13, 0.1]"),
     (["max_integrator_steps", "3"], "the integrator needed more steps than allowed for this communication step"),
-    (["m_h", "1e300"], "the states are outside the range the model can evaluate"),
+    (["m_h", "1e300"], "the states and parameters are outside the range the model can evaluate"),
 ])
 def test_fmpy_command_line_user_reads_the_cause(fmu, start_values, reads):
     """fmpy reports only 'fmi2DoStep failed with status 2'; the FMU's own message must say why, with the
