@@ -151,8 +151,12 @@ def main():
     # 2. fmpy level: the harness's loop (every output read at every step), real and null FMU
     fmpy_rows = []
     for step in (0.1, 1.0, 10.0):
-        real, flight = best_time(lambda: fly(schedule, HOUR, step), max(1, repeat // 2))
-        null, _ = best_time(lambda: fly(schedule, HOUR, step, fmu=null_fmu), max(1, repeat // 2))
+        # real and null flights alternate, so that a busy spell on the machine hits both alike
+        real, null, flight = np.inf, np.inf, None
+        for _ in range(max(1, repeat - 2)):
+            seconds, flight = best_time(lambda: fly(schedule, HOUR, step), 1)
+            real = min(real, seconds)
+            null = min(null, best_time(lambda: fly(schedule, HOUR, step, fmu=null_fmu), 1)[0])
         c_step = c_flight(driver, step=step, repeat=repeat)
         fmpy_rows.append(dict(step=step, fmpy_wall_time=real, null_fmu_wall_time=null,
                               fmu_share=max(0.0, (real - null) / real), c_level_wall_time=c_step["wall_time"],
