@@ -18,6 +18,10 @@ static const double A71 = 35.0 / 384, A73 = 500.0 / 1113, A74 = 125.0 / 192, A75
 /* Difference between the 5th and the embedded 4th order weights. */
 static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200,
                     E6 = 22.0 / 525, E7 = -1.0 / 40;
+/* Dense output of Dormand-Prince 5(4) (Hairer, Norsett and Wanner, II.6; DOPRI5's CONTD5). */
+static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32700410799.0,
+                    D4 = -10690763975.0 / 1880347072.0, D5 = 701980252875.0 / 199316789632.0,
+                    D6 = -1453857185.0 / 822651844.0, D7 = 69997945.0 / 29380423.0;
 static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.04, ERR_OLD_MIN = 1e-4;
 /* Hairer's DOPRI5 calls a step stiff when h |lambda| > 3.25, its real stability boundary being
  * near 3.3; for the glider's complex heave-pitch pair the controller settles near h |lambda| = 3,
@@ -106,7 +110,7 @@ static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const do
 /* One Dormand-Prince step from (t, y) with k1 = f(t, y): ynew, k7 = f(t_new, ynew), the error
  * norm, and the estimate of h |lambda| (0 if it cannot be formed). */
 static double dopri5_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double t_new, double h, const double *y,
-                          const double *k1, double *ynew, double *k7, double *h_lambda) {
+                          const double *k1, double *ynew, double *k7, double *h_lambda, double dense[5][ODE_DIM]) {
     double k2[ODE_DIM], k3[ODE_DIM], k4[ODE_DIM], k5[ODE_DIM], k6[ODE_DIM], yt[ODE_DIM];
     for (int i = 0; i < ODE_DIM; i++) yt[i] = y[i] + h * A21 * k1[i];
     f(ctx, s->side, t + C2 * h, yt, k2);
@@ -132,6 +136,14 @@ static double dopri5_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double t_
         den += (ynew[i] - yt[i]) * (ynew[i] - yt[i]);
     }
     *h_lambda = den > 0.0 ? h * sqrt(num / den) : 0.0;
+    for (int i = 0; i < ODE_DIM; i++) {
+        double ydiff = ynew[i] - y[i], bspl = h * k1[i] - ydiff;
+        dense[0][i] = y[i];
+        dense[1][i] = ydiff;
+        dense[2][i] = bspl;
+        dense[3][i] = ydiff - h * k7[i] - bspl;
+        dense[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+    }
     return sqrt(err / ODE_DIM);  /* NaN or infinity anywhere makes it non-finite */
 }
 
@@ -326,35 +338,53 @@ static double locate_switch(const OdeSolver *s, OdeSwitching g, void *ctx, doubl
 
 /* ------------------------------------------------------------------ the driver */
 
-OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, double *t_io, double *y, double t_end,
+/* y(t) on the continuous extension of the last Dormand-Prince step. */
+static void dense_output(const OdeSolver *s, double t, double *out) {
+    double theta = (t - s->dense_t0) / s->dense_h, theta1 = 1.0 - theta;
+    for (int i = 0; i < ODE_DIM; i++)
+        out[i] = s->dense[0][i] + theta * (s->dense[1][i] + theta1 * (s->dense[2][i] + theta * (s->dense[3][i] +
+                                                                                                 theta1 * s->dense[4][i])));
+}
+
+OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, double *t_io, double *y_io, double t_end,
                         long max_steps, int rhs_unchanged, int rhs_autonomous) {
-    double f0[ODE_DIM], f_new[ODE_DIM], ynew[ODE_DIM], ft[ODE_DIM];
+    double f0[ODE_DIM], f_new[ODE_DIM], ynew[ODE_DIM], ft[ODE_DIM], y[ODE_DIM], dense[5][ODE_DIM];
     double g0[ODE_N_SWITCHES] = {0}, g1[ODE_N_SWITCHES] = {0};
     double t = *t_io;
 
-    /* Each switching function's side from its sign here. One that changed since the last call
-     * (an input jumped) puts f on another branch, and the Jacobian with it. */
-    int same_branch = 1;
-    if (g) {
-        g(ctx, t, y, g0);
-        for (int i = 0; i < ODE_N_SWITCHES; i++) {
-            if (s->side[i] != side_of(g0[i])) same_branch = 0;
-            s->side[i] = side_of(g0[i]);
-        }
-    } else {
-        memset(s->side, 0, sizeof s->side);
-    }
-    /* The last evaluation of the previous call is this call's first (FSAL), unless the caller
-     * changed the right-hand side (an input's value or slope: a corner) in between: a restart. */
-    if (rhs_unchanged && same_branch && s->fsal_valid && s->fsal_t == t) {
+    if (rhs_unchanged && s->ahead && s->t_ahead > t && s->dense_t0 <= t && s->fsal_valid && s->fsal_t == s->t_ahead) {
+        /* The last step went past the last t_end and f is the same: go on from where it ended. */
+        t = s->t_ahead;
+        memcpy(y, s->y_ahead, sizeof y);
         memcpy(f0, s->fsal, sizeof f0);
+        if (g) g(ctx, t, y, g0);
     } else {
-        f(ctx, s->side, t, y, f0);
-        s->rhs_evals++;
+        memcpy(y, y_io, sizeof y);
+        s->ahead = 0;
+        /* Each switching function's side from its sign here. One that changed since the last call
+         * (an input jumped) puts f on another branch, and the Jacobian with it. */
+        int same_branch = 1;
+        if (g) {
+            g(ctx, t, y, g0);
+            for (int i = 0; i < ODE_N_SWITCHES; i++) {
+                if (s->side[i] != side_of(g0[i])) same_branch = 0;
+                s->side[i] = side_of(g0[i]);
+            }
+        } else {
+            memset(s->side, 0, sizeof s->side);
+        }
+        /* The last evaluation of the previous call is this call's first (FSAL), unless the caller
+         * changed the right-hand side (an input's value or slope: a corner) in between: a restart. */
+        if (rhs_unchanged && same_branch && s->fsal_valid && s->fsal_t == t) {
+            memcpy(f0, s->fsal, sizeof f0);
+        } else {
+            f(ctx, s->side, t, y, f0);
+            s->rhs_evals++;
+        }
+        if (!same_branch || (!g && !rhs_unchanged)) s->jacobian_age = -1;
+        if (!all_finite(f0)) return ODE_NOT_FINITE;
+        if (s->h <= 0.0) s->h = initial_step(s, f, ctx, t, y, f0, t_end - t);
     }
-    if (!same_branch || (!g && !rhs_unchanged)) s->jacobian_age = -1;
-    if (!all_finite(f0)) return ODE_NOT_FINITE;
-    if (s->h <= 0.0) s->h = initial_step(s, f, ctx, t, y, f0, t_end - t);
 
     int rejected_last = 0;
     int ft_valid = 0;  /* ft belongs to the current (t, y) */
@@ -362,17 +392,17 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
     int switch_which = -1;
     double t_flipped = NAN;      /* where a side was last changed without a step (at most once per point) */
     for (long step = 0; t < t_end; step++) {
-        if (step >= max_steps) {
+        if (step >= max_steps || s->h < 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(t_end))) {
             *t_io = t;
-            return ODE_TOO_MANY_STEPS;
+            memcpy(y_io, y, sizeof y);
+            s->ahead = 0;
+            s->fsal_valid = 0;
+            return step >= max_steps ? ODE_TOO_MANY_STEPS : ODE_STEP_TOO_SMALL;
         }
         double h_min = 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(t_end));
-        if (s->h < h_min) {
-            *t_io = t;
-            return ODE_STEP_TOO_SMALL;
-        }
-        /* Cut the step to land on t_end or on a kink, but remember the step the controller wanted. */
-        double target = t_switch < t_end ? t_switch : t_end;
+        /* Cut the step to land on a kink, and the Rosenbrock method's on t_end (Dormand-Prince goes
+         * past t_end, see OdeSolver), but remember the step the controller wanted. */
+        double target = s->method == ODE_DOPRI5 || t_switch < t_end ? t_switch : t_end;
         double h = s->h;
         int landing = 0;
         if (t + 1.01 * h >= target) {
@@ -382,7 +412,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         double t_new = landing ? target : t + h;
         double err, h_lambda = 0.0, fac, log_err = 0.0;
         if (s->method == ODE_DOPRI5) {
-            err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda);
+            err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda, dense);
             /* one log gives both powers of err the controller needs (pow is twice as dear as exp) */
             log_err = isfinite(err) && err > 0.0 ? log(err) : 0.0;
             double fac11 = isfinite(err) ? (err > 0.0 ? exp((0.2 - 0.75 * BETA) * log_err) : 0.0) : 1.0 / FAC_MIN;
@@ -448,6 +478,11 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             s->err_old = fmax(err, ERR_OLD_MIN);
             s->err_old_beta = err >= ERR_OLD_MIN ? exp(BETA * log_err) : pow(ERR_OLD_MIN, BETA);
         }
+        if (s->method == ODE_DOPRI5) {
+            memcpy(s->dense, dense, sizeof s->dense);
+            s->dense_t0 = t;
+            s->dense_h = h;
+        }
         t = t_new;
         memcpy(y, ynew, sizeof ynew);
         memcpy(f0, f_new, sizeof f0);
@@ -492,8 +527,17 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         }
     }
     memcpy(s->fsal, f0, sizeof s->fsal);
-    s->fsal_t = t_end;
+    s->fsal_t = t;
     s->fsal_valid = 1;
+    if (t > t_end) {  /* the last step went past t_end */
+        dense_output(s, t_end, y_io);
+        s->ahead = 1;
+        s->t_ahead = t;
+        memcpy(s->y_ahead, y, sizeof y);
+    } else {
+        memcpy(y_io, y, sizeof y);
+        s->ahead = 0;
+    }
     *t_io = t_end;
     return ODE_OK;
 }

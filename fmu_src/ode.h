@@ -53,6 +53,12 @@ typedef struct {
     long steps, rejected, rhs_evals, stiff_steps;
     long kinks;         /* switching points located and landed on */
     signed char side[ODE_N_SWITCHES];  /* the branch f is held on (0: no switching functions) */
+    /* Dormand-Prince does not cut its steps to land on t_end: its last step may end past t_end, and
+     * y(t_end) comes from the step's continuous extension (Hairer's dense output, order 4). The next
+     * call resumes from the end of that step if f is unchanged; otherwise it restarts at t_end. */
+    int ahead;                          /* the last step ended at t_ahead > the t_end returned */
+    double t_ahead, y_ahead[ODE_DIM];
+    double dense_t0, dense_h, dense[5][ODE_DIM];  /* the continuous extension of that step */
     double fsal[ODE_DIM];  /* f(t_end, y) of the last call's last step */
     double fsal_t;
     int fsal_valid;

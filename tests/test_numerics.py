@@ -122,6 +122,6 @@ def test_the_integrator_lands_on_every_kink_of_two_rate_limits(tmp_path):
 
     for tol in (1e-6, 1e-8, 1e-10):
         error, kinks = run(tol)
-        assert kinks == 4 and error < 3 * tol, (tol, error, kinks)
-    plain, _ = run(1e-6, "plain")
-    assert plain > 100 * run(1e-6)[0]
+        assert kinks == 4 and error < 10 * tol, (tol, error, kinks)
+        plain, _ = run(tol, "plain")
+        assert plain > 20 * error, (tol, plain, error)

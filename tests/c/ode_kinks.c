@@ -5,6 +5,9 @@
  * components y' = -y. Built with -DODE_N_SWITCHES=4: adding a second limit is two more switching
  * functions and its branch in the right-hand side, nothing in ode.c.
  *
+ * The calls are 1 s long and each holds the commands' value and slope from its start, as an FMU
+ * holds its input over a communication step (the ramps' corners fall on call boundaries).
+ *
  * usage: ode_kinks TOLERANCE [plain]   prints: max error, kinks located, evaluations
  * ("plain": the clamps evaluated as they are and no switching functions, steps straddle the kinks)
  */
@@ -42,8 +45,22 @@ static double exact(const Channel *c, double t) {
 
 static int plain;
 
-static double flow(const Channel *c, double t, double m, const signed char *side) {
-    double u = (command(c, t) - m) / c->tau;
+/* As an FMU's input: the value and slope set at the start of each call, extrapolated over it. */
+static double held_value[2], held_rate[2], held_time;
+
+static double held(int k, double t) { return held_value[k] + held_rate[k] * (t - held_time); }
+
+static void hold(double t) {
+    for (int k = 0; k < 2; k++) {
+        held_value[k] = command(&CH[k], t);
+        held_rate[k] = t >= CH[k].t_a && t < CH[k].t_b ? (CH[k].c1 - CH[k].c0) / (CH[k].t_b - CH[k].t_a) : 0.0;
+    }
+    held_time = t;
+}
+
+static double flow(int k, double t, double m, const signed char *side) {
+    const Channel *c = &CH[k];
+    double u = (held(k, t) - m) / c->tau;
     if (plain || !side[0]) return u > c->r ? c->r : u < -c->r ? -c->r : u;
     if (side[0] > 0) return c->r;
     if (side[1] < 0) return -c->r;
@@ -53,14 +70,14 @@ static double flow(const Channel *c, double t, double m, const signed char *side
 static void rhs(void *ctx, const signed char *side, double t, const double *y, double *dy) {
     (void)ctx;
     for (int i = 0; i < ODE_DIM; i++) dy[i] = -y[i];
-    dy[0] = flow(&CH[0], t, y[0], side);
-    dy[1] = flow(&CH[1], t, y[1], side + 2);
+    dy[0] = flow(0, t, y[0], side);
+    dy[1] = flow(1, t, y[1], side + 2);
 }
 
 static void switching(void *ctx, double t, const double *y, double *g) {
     (void)ctx;
     for (int k = 0; k < 2; k++) {
-        double u = (command(&CH[k], t) - y[k]) / CH[k].tau;
+        double u = (held(k, t) - y[k]) / CH[k].tau;
         g[2 * k] = u - CH[k].r;
         g[2 * k + 1] = u + CH[k].r;
     }
@@ -80,6 +97,7 @@ int main(int argc, char **argv) {
         double t_end = step + 1.0;
         int corner = 0;
         for (int k = 0; k < 2; k++) corner |= t == CH[k].t_a || t == CH[k].t_b;
+        hold(t);
         if (ode_integrate(&s, rhs, plain ? NULL : switching, NULL, &t, y, t_end, 100000, !corner, 0) != ODE_OK)
             return 1;
         for (int k = 0; k < 2; k++) worst = fmax(worst, fabs(y[k] - exact(&CH[k], t)));
