@@ -553,7 +553,14 @@ static const char *invalid_core(const Instance *inst, const Core *k) {
         return "its integrator memory is not finite";
     for (int i = 0; i < ODE_N_SWITCHES; i++)
         if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
-    if (!isfinite(s->w_h)) return "its integrator memory is not finite";
+    if (!isfinite(s->w_h) || !isfinite(s->t_ahead) || !isfinite(s->dense_t0) || !isfinite(s->dense_h) ||
+        (s->ahead && !(s->dense_h > 0.0 && s->t_ahead > k->time)))
+        return "its integrator memory is not finite";
+    for (int i = 0; i < GLIDER_N_STATES; i++) {
+        if (!isfinite(s->y_ahead[i])) return "its integrator memory is not finite";
+        for (int j = 0; j < 5; j++)
+            if (!isfinite(s->dense[j][i])) return "its integrator memory is not finite";
+    }
     for (int i = 0; i < GLIDER_N_STATES; i++)
         for (int j = 0; j < GLIDER_N_STATES; j++)
             if (!isfinite(s->w_inverse[i][j])) return "its integrator memory is not finite";
