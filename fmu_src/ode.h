@@ -1,7 +1,9 @@
 /*
- * The FMU's integrator, written for co-simulation: it lands exactly on the end
- * of each integration call and keeps the step size it wanted for the next one.
- * No allocation: the work arrays live in OdeSolver or on the stack.
+ * The FMU's integrator, written for co-simulation: it returns the state at the end
+ * of each integration call (landing on it, or interpolating a step that went past
+ * it) and keeps the step size it wanted for the next one; it lands on the kinks of
+ * the right-hand side (see OdeSwitching). No allocation: the work arrays live in
+ * OdeSolver or on the stack.
  *
  * Two methods share one error norm, and the integrator switches between them the
  * way LSODA switches between Adams and BDF:
