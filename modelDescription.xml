@@ -74,7 +74,7 @@
 
   <ModelVariables>
     <!-- 1 --> <ScalarVariable name="m_h" valueReference="0" causality="parameter" variability="fixed" description="mass of the hull (Table 1)">
-      <Real unit="kg" min="0" start="26.9"/>
+      <Real unit="kg" min="0.001" start="26.9"/>
     </ScalarVariable>
     <!-- 2 --> <ScalarVariable name="x_CB_h" valueReference="1" causality="parameter" variability="fixed" description="x of the hull centre of mass from the CB, forward positive (Table 1)">
       <Real unit="m" start="0.0"/>
@@ -125,7 +125,7 @@
       <Real unit="kg/rad" start="65.84"/>
     </ScalarVariable>
     <!-- 18 --> <ScalarVariable name="K_Q" valueReference="17" causality="parameter" variability="fixed" description="pitch damping coefficient of the pitch rate (Table 1)">
-      <Real unit="kg.s/rad2" start="205.64"/>
+      <Real unit="kg.s/rad2" min="0" start="205.64"/>
     </ScalarVariable>
     <!-- 19 --> <ScalarVariable name="added_mass_U" valueReference="18" causality="parameter" variability="fixed" description="added mass of the surrounding water in surge (not in the paper's model: 0 reproduces it)">
       <Real unit="kg" min="0" start="0.0"/>

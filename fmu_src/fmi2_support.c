@@ -10,11 +10,16 @@
 #include <string.h>
 
 #if defined(__MINGW32__)
-/* mingw-w64's own pow (libmingwex) works in x87 extended precision, so its last bits depend on the
- * calling thread's x87 precision control, which hosts set differently: the same flight would not be
- * bit for bit the same in every thread. The C runtime DLL's pow (SSE2) depends on no such state. */
+/* mingw-w64's own pow, exp and log (libmingwex) work in x87 extended precision, so their last bits
+ * depend on the calling thread's x87 precision control, which hosts set differently: the same flight
+ * would not be bit for bit the same in every thread. The C runtime DLL's (SSE2) depend on no such
+ * state. (sin, cos, atan2 and sqrt are not affected.) */
 extern double (*__MINGW_IMP_SYMBOL(pow))(double, double);
+extern double (*__MINGW_IMP_SYMBOL(exp))(double);
+extern double (*__MINGW_IMP_SYMBOL(log))(double);
 double pow(double x, double y) { return __MINGW_IMP_SYMBOL(pow)(x, y); }
+double exp(double x) { return __MINGW_IMP_SYMBOL(exp)(x); }
+double log(double x) { return __MINGW_IMP_SYMBOL(log)(x); }
 #endif
 
 static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};

@@ -302,9 +302,10 @@ static void case_bad_values(void) {
     EXPECT_REJECTED(api.fmi2ExitInitializationMode(c));
     EXPECT_MESSAGE_CONTAINS("density");
     set(c, VR_rho, 1023.6);
-    set(c, VR_m_h, 0.0);
+    set(c, VR_battery_mass, 30.0);  /* heavier than the hull that includes it */
     EXPECT_REJECTED(api.fmi2ExitInitializationMode(c));
-    set(c, VR_m_h, 26.9);
+    EXPECT_MESSAGE_CONTAINS("battery_mass");
+    set(c, VR_battery_mass, 0.0);
     set(c, VR_tank_capacity, 0.0);
     EXPECT_REJECTED(api.fmi2ExitInitializationMode(c));
     set(c, VR_tank_capacity, 2.5);
@@ -360,7 +361,10 @@ static void case_divergence_ends_with_discard(void) {
     fmi2Component c = new_instance("diverge", fmi2CoSimulation, &callbacks);
     api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
     api.fmi2EnterInitializationMode(c);
-    set(c, VR_K_Q, -205.64);  /* pitch damping with the wrong sign: the flight blows up */
+    /* no pitch damping and a pitch moment that drives the angle of attack up a hundred times
+     * stronger than Table 1's restores it: the flight blows up */
+    set(c, VR_K_Q, 0.0);
+    set(c, VR_K_M, -1e5);
     api.fmi2ExitInitializationMode(c);
     api.fmi2SetDebugLogging(c, fmi2True, 1, (fmi2String[]){"logStatusDiscard"});
     fmi2Status status = fmi2OK;
