@@ -7,14 +7,6 @@ import os
 from .errors import UsageError, WorkLimitError
 from .fmu import model_description
 
-# Bounds the physics demands that modelDescription.xml cannot state yet, because FMI conformance cases
-# owned elsewhere (tests/c/fmi_conformance.c) set these values on purpose to see the FMU refuse or diverge.
-# The harness refuses them all the same.
-HARNESS_BOUNDS = {
-    "m_h": (1e-3, math.inf, "a hull lighter than a gram is no glider"),
-    "K_Q": (0.0, math.inf, "negative pitch damping feeds energy into the pitch motion"),
-}
-
 # Work limits: the communication points of one flight (each is a row of ~200 bytes in memory and about
 # 25 us of fmpy calls), unless HARNESS_MAX_STEPS or --max-steps says otherwise.
 MAX_STEPS = 2_000_000
@@ -23,8 +15,7 @@ MAX_STEPS_ENV = "HARNESS_MAX_STEPS"
 
 def parameter_bounds(md=None):
     """{name: (min, max, why)} of every parameter, and of every input a flight holds at a constant value
-    (all but ballast_mass, which the schedule commands): modelDescription.xml's min/max, tightened by
-    HARNESS_BOUNDS."""
+    (all but ballast_mass, which the schedule commands): modelDescription.xml's min/max."""
     md = md or model_description()
     bounds = {}
     for v in md.modelVariables:
@@ -32,12 +23,7 @@ def parameter_bounds(md=None):
             continue
         low = float(v.min) if v.min is not None else -math.inf
         high = float(v.max) if v.max is not None else math.inf
-        why = "modelDescription.xml"
-        if v.name in HARNESS_BOUNDS:
-            extra_low, extra_high, reason = HARNESS_BOUNDS[v.name]
-            if extra_low > low or extra_high < high:
-                low, high, why = max(low, extra_low), min(high, extra_high), reason
-        bounds[v.name] = (low, high, why)
+        bounds[v.name] = (low, high, "modelDescription.xml")
     return bounds
 
 

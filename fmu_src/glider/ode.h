@@ -1,7 +1,9 @@
 /*
- * The FMU's integrator, written for co-simulation: it lands exactly on the end
- * of each integration call and keeps the step size it wanted for the next one.
- * No allocation: the work arrays live in OdeSolver or on the stack.
+ * The FMU's integrator, written for co-simulation: it returns the state at the end
+ * of each integration call (landing on it, or interpolating a step that went past
+ * it) and keeps the step size it wanted for the next one; it lands on the kinks of
+ * the right-hand side (see OdeSwitching). No allocation: the work arrays live in
+ * OdeSolver or on the stack.
  *
  * Two methods share one error norm, and the integrator switches between them the
  * way LSODA switches between Adams and BDF:
@@ -23,7 +25,9 @@
 
 /* The dimension is fixed at compile time so that the stage loops unroll. */
 #define ODE_DIM GLIDER_N_STATES
+#ifndef ODE_N_SWITCHES /* tests/c/ode_kinks.c sets its own */
 #define ODE_N_SWITCHES GLIDER_N_SWITCHES
+#endif
 
 /* The right-hand side on one branch: side[i] (+1 or -1) says on which side of switching function
  * i's zero to evaluate f, continued smoothly past the zero, so that f is smooth within a step. */
@@ -51,6 +55,12 @@ typedef struct {
     long steps, rejected, rhs_evals, stiff_steps;
     long kinks;         /* switching points located and landed on */
     signed char side[ODE_N_SWITCHES];  /* the branch f is held on (0: no switching functions) */
+    /* Dormand-Prince does not cut its steps to land on t_end: its last step may end past t_end, and
+     * y(t_end) comes from the step's continuous extension (Hairer's dense output, order 4). The next
+     * call resumes from the end of that step if f is unchanged; otherwise it restarts at t_end. */
+    int ahead;                          /* the last step ended at t_ahead > the t_end returned */
+    double t_ahead, y_ahead[ODE_DIM];
+    double dense_t0, dense_h, dense[5][ODE_DIM];  /* the continuous extension of that step */
     double fsal[ODE_DIM];  /* f(t_end, y) of the last call's last step */
     double fsal_t;
     int fsal_valid;

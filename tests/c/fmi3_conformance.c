@@ -426,7 +426,10 @@ static void case_input_rates_equal_fmi2_input_derivatives(void) {
 static void case_discard_and_rollback(void) {
     fmi3Instance c = new_cs("diverge");
     api.fmi3EnterInitializationMode(c, fmi3False, 0, 0, fmi3False, 0);
-    set(c, VR_K_Q, -205.64); /* pitch damping with the wrong sign: the flight blows up */
+    /* no pitch damping and a pitch moment that drives the angle of attack up a hundred times
+     * stronger than Table 1's restores it: the flight blows up (as in the FMI 2.0 driver) */
+    set(c, VR_K_Q, 0.0);
+    set(c, VR_K_M, -1e5);
     api.fmi3ExitInitializationMode(c);
     fmi3FMUState saved = NULL;
     EXPECT_STATUS(api.fmi3GetFMUState(c, &saved), fmi3OK);
@@ -446,7 +449,7 @@ static void case_discard_and_rollback(void) {
     EXPECT_REJECTED(step(c, last, 1.0)); /* no stepping after a discard */
     EXPECT_STATUS(api.fmi3SetFMUState(c, saved), fmi3OK); /* but a rollback */
     EXPECT(get(c, 1000) == 0.0, "the rollback is at t = %g", get(c, 1000));
-    set(c, VR_K_Q, 0.0); /* a fixed parameter cannot be set now */
+    set(c, VR_K_Q, 1.0); /* a fixed parameter cannot be set now */
     EXPECT_MESSAGE_CONTAINS("fixed parameter");
     /* serialize and deserialize: a bit-exact continuation */
     size_t size = 0;
