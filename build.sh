@@ -107,8 +107,8 @@ PY
 
 # Every FMU is a model (fmu_src/glider/, fmu_src/controller/: no FMI in them) behind one FMI layer
 # (fmu_src/common/fmi2_layer.c or fmi3_layer.c) and the support both layers share.
-COMMON=(fmu_src/common/fmu_support.c fmu_src/common/fmu_support.h fmu_src/common/fmu_model.h
-        fmu_src/common/variable_table.h)
+COMMON=(fmu_src/common/fmu_support.c fmu_src/common/fmu_support.h fmu_src/common/fmu_states.c
+        fmu_src/common/fmu_states.h fmu_src/common/fmu_model.h fmu_src/common/variable_table.h)
 
 PLATFORMS=$FMI2_PLATFORMS
 README_SECTIONS=(--intro "The model, and every choice the paper left open" "Conformance")

@@ -20,6 +20,7 @@
       <File name="glider_model.c"/>
       <File name="fmi2_layer.c"/>
       <File name="fmu_support.c"/>
+      <File name="fmu_states.c"/>
     </SourceFiles>
   </ModelExchange>
 
@@ -37,6 +38,7 @@
       <File name="glider_model.c"/>
       <File name="fmi2_layer.c"/>
       <File name="fmu_support.c"/>
+      <File name="fmu_states.c"/>
     </SourceFiles>
   </CoSimulation>
 

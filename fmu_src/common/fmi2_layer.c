@@ -11,6 +11,7 @@
 
 #include "fmi2Functions.h"
 #include "fmu_model.h"
+#include "fmu_states.h"
 
 /* Instance states as bits, so that each entry point names the states it accepts. */
 typedef enum {
@@ -27,21 +28,13 @@ typedef enum {
 #define AFTER_INIT (MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
 #define SETTABLE (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_EVENT | MODE_CONTINUOUS_TIME)
 
-/* A state handed out by fmi2GetFMUstate: the layer's mode and the model's bytes. */
-typedef struct SavedState {
-    uint64_t magic;
-    struct SavedState *next; /* the instance's list of live states */
-    uint64_t mode;
-    unsigned char model[];   /* model_state_size() bytes */
-} SavedState;
-
 typedef struct {
     FmuHost host; /* first: fmu_host_new allocates the instance around it */
     fmi2CallbackLogger logger;
     fmi2ComponentEnvironment environment;
     Mode mode;
     Model *model;
-    SavedState *saved; /* states handed out by fmi2GetFMUstate */
+    FmuState *saved; /* states handed out by fmi2GetFMUstate */
 } Instance;
 
 #define STATE_MAGIC 0x464d493253544154ull /* "FMI2STAT" */
@@ -190,11 +183,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 void fmi2FreeInstance(fmi2Component c) {
     Instance *inst = (Instance *)c;
     if (!fmu_alive((const FmuHost *)c)) return; /* NULL, or freed already (while its memory is not reused) */
-    for (SavedState *s = inst->saved, *next; s; s = next) {
-        next = s->next;
-        s->magic = 0;
-        free(s);
-    }
+    fmu_states_free_all(&inst->saved);
     model_free(inst->model);
     fmu_host_free(inst);
 }
@@ -280,44 +269,33 @@ NO_VARIABLES_OF_TYPE(fmi2SetString, SETTABLE, const fmi2String *)
 #pragma GCC diagnostic ignored "-Wunused-parameter"
 #if MODEL_CAN_GET_AND_SET_STATE
 
-static SavedState **find_saved(Instance *inst, const SavedState *state) {
-    for (SavedState **link = &inst->saved; *link; link = &(*link)->next)
-        if (*link == state) return link;
-    return NULL;
-}
+#define LIVE(function, state)                                                                          \
+    if (!fmu_state_live(&inst->saved, state)) {                                                        \
+        LOG_ERROR_MSG(inst, "%s: FMUstate is not a live state of this instance", function);            \
+        return fmi2Error;                                                                              \
+    }
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     ENTER("fmi2GetFMUstate", ANY_MODE)
     NOT_NULL("fmi2GetFMUstate", FMUstate, 1)
-    SavedState *s = (SavedState *)*FMUstate;
-    if (s) { /* the standard lets the host pass a state to overwrite */
-        if (!find_saved(inst, s)) {
-            LOG_ERROR_MSG(inst, "fmi2GetFMUstate: *FMUstate is not a state of this instance (pass NULL for a new one)");
-            return fmi2Error;
-        }
-    } else {
-        s = (SavedState *)calloc(1, sizeof *s + model_state_size());
-        if (!s) {
-            LOG_ERROR_MSG(inst, "fmi2GetFMUstate: out of memory");
-            return fmi2Error;
-        }
-        s->magic = STATE_MAGIC;
-        s->next = inst->saved;
-        inst->saved = s;
+    /* the standard lets the host pass a state to overwrite */
+    if (*FMUstate && !fmu_state_live(&inst->saved, *FMUstate)) {
+        LOG_ERROR_MSG(inst, "fmi2GetFMUstate: *FMUstate is not a state of this instance (pass NULL for a new one)");
+        return fmi2Error;
     }
-    s->mode = (uint64_t)inst->mode;
-    model_save_state(inst->model, s->model);
+    FmuState *s = fmu_state_save(&inst->saved, (FmuState *)*FMUstate, STATE_MAGIC, (uint64_t)inst->mode, inst->model);
+    if (!s) {
+        LOG_ERROR_MSG(inst, "fmi2GetFMUstate: out of memory");
+        return fmi2Error;
+    }
     *FMUstate = s;
     return fmi2OK;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     ENTER("fmi2SetFMUstate", ANY_MODE)
-    SavedState *s = (SavedState *)FMUstate;
-    if (!s || !find_saved(inst, s)) {
-        LOG_ERROR_MSG(inst, "fmi2SetFMUstate: FMUstate is not a live state of this instance");
-        return fmi2Error;
-    }
+    LIVE("fmi2SetFMUstate", FMUstate)
+    const FmuState *s = (const FmuState *)FMUstate;
     inst->mode = (Mode)s->mode;
     model_restore_state(inst->model, s->model);
     return fmi2OK;
@@ -327,61 +305,32 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     ENTER("fmi2FreeFMUstate", ANY_MODE)
     NOT_NULL("fmi2FreeFMUstate", FMUstate, 1)
     if (!*FMUstate) return fmi2OK; /* freeing nothing is allowed */
-    SavedState **link = find_saved(inst, (SavedState *)*FMUstate);
-    if (!link) {
+    if (!fmu_state_free(&inst->saved, *FMUstate)) {
         LOG_ERROR_MSG(inst, "fmi2FreeFMUstate: FMUstate is not a live state of this instance");
         return fmi2Error;
     }
-    SavedState *s = *link;
-    *link = s->next;
-    s->magic = 0;
-    free(s);
     *FMUstate = NULL;
     return fmi2OK;
 }
 
-/* Serialized form: magic, GUID, the size of the model's state, the mode, then the model's bytes
- * (for this build of the FMU). */
-typedef struct {
-    uint64_t magic;
-    char guid[40];
-    uint64_t state_size;
-    uint64_t mode;
-} SerialHeader;
-
-#define SERIAL_SIZE (sizeof(SerialHeader) + model_state_size())
-
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
     ENTER("fmi2SerializedFMUstateSize", ANY_MODE)
     NOT_NULL("fmi2SerializedFMUstateSize", size, 1)
-    if (!FMUstate || !find_saved(inst, (SavedState *)FMUstate)) {
-        LOG_ERROR_MSG(inst, "fmi2SerializedFMUstateSize: FMUstate is not a live state of this instance");
-        return fmi2Error;
-    }
-    *size = SERIAL_SIZE;
+    LIVE("fmi2SerializedFMUstateSize", FMUstate)
+    *size = fmu_state_serialized_size();
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
     ENTER("fmi2SerializeFMUstate", ANY_MODE)
     NOT_NULL("fmi2SerializeFMUstate", serializedState, 1)
-    SavedState *s = (SavedState *)FMUstate;
-    if (!s || !find_saved(inst, s)) {
-        LOG_ERROR_MSG(inst, "fmi2SerializeFMUstate: FMUstate is not a live state of this instance");
+    LIVE("fmi2SerializeFMUstate", FMUstate)
+    if (size < fmu_state_serialized_size()) {
+        LOG_ERROR_MSG(inst, "fmi2SerializeFMUstate: the buffer holds %zu bytes, %zu are needed", size,
+                      fmu_state_serialized_size());
         return fmi2Error;
     }
-    if (size < SERIAL_SIZE) {
-        LOG_ERROR_MSG(inst, "fmi2SerializeFMUstate: the buffer holds %zu bytes, %zu are needed", size, SERIAL_SIZE);
-        return fmi2Error;
-    }
-    SerialHeader header;
-    memset(&header, 0, sizeof header);
-    header.magic = STATE_MAGIC;
-    strncpy(header.guid, MODEL_GUID, sizeof header.guid - 1);
-    header.state_size = model_state_size();
-    header.mode = s->mode;
-    memcpy(serializedState, &header, sizeof header);
-    memcpy(serializedState + sizeof header, s->model, model_state_size());
+    fmu_state_serialize((const FmuState *)FMUstate, STATE_MAGIC, (unsigned char *)serializedState);
     return fmi2OK;
 }
 
@@ -390,35 +339,26 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     ENTER("fmi2DeSerializeFMUstate", ANY_MODE)
     NOT_NULL("fmi2DeSerializeFMUstate", serializedState, 1)
     NOT_NULL("fmi2DeSerializeFMUstate", FMUstate, 1)
-    SerialHeader header;
-    if (size != SERIAL_SIZE) {
-        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: expected %zu bytes, got %zu", SERIAL_SIZE, size);
+    if (size != fmu_state_serialized_size()) {
+        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: expected %zu bytes, got %zu", fmu_state_serialized_size(), size);
         return fmi2Error;
     }
-    memcpy(&header, serializedState, sizeof header);
-    if (header.magic != STATE_MAGIC || header.state_size != model_state_size() ||
-        strncmp(header.guid, MODEL_GUID, sizeof header.guid) != 0) {
-        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: the bytes are not a state serialized by this FMU");
-        return fmi2Error;
-    }
-    const unsigned allowed_modes = inst->host.model_exchange ? (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_EVENT |
-                                                                MODE_CONTINUOUS_TIME | MODE_TERMINATED)
-                                                             : (MODE_INSTANTIATED | MODE_INITIALIZATION |
-                                                                MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED);
-    const char *why = NULL;
-    if (header.mode > ANY_MODE || !(header.mode & allowed_modes) || (header.mode & (header.mode - 1)))
-        why = "its instance state is not one of this interface type";
-    else why = model_invalid_state(serializedState + sizeof header);
+    const unsigned allowed_modes = inst->host.model_exchange
+        ? (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
+        : (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP_COMPLETE | MODE_STEP_FAILED | MODE_TERMINATED);
+    const unsigned char *bytes = (const unsigned char *)serializedState;
+    int corrupt = 0;
+    const char *why = fmu_state_check_serialized(bytes, STATE_MAGIC, allowed_modes, &corrupt);
     if (why) {
-        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: the serialized state is corrupt: %s", why);
+        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: %s%s", corrupt ? "the serialized state is corrupt: " : "", why);
         return fmi2Error;
     }
-    fmi2FMUstate state = NULL;
-    fmi2Status status = fmi2GetFMUstate(c, &state); /* a new slot in this instance's list */
-    if (status != fmi2OK) return status;
-    ((SavedState *)state)->mode = header.mode;
-    memcpy(((SavedState *)state)->model, serializedState + sizeof header, model_state_size());
-    *FMUstate = state;
+    FmuState *s = fmu_state_deserialize(&inst->saved, STATE_MAGIC, bytes);
+    if (!s) {
+        LOG_ERROR_MSG(inst, "fmi2DeSerializeFMUstate: out of memory");
+        return fmi2Error;
+    }
+    *FMUstate = s;
     return fmi2OK;
 }
 

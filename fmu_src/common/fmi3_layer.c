@@ -13,6 +13,7 @@
 
 #include "fmi3Functions.h"
 #include "fmu_model.h"
+#include "fmu_states.h"
 
 /* The value references of the variables FMI 3.0 adds, from generate_fmi3.py via model_variables.h. */
 #define TIME_VR FMI3_TIME_VR
@@ -35,20 +36,13 @@ typedef enum {
 #define GETTABLE (MODE_INITIALIZATION | INITIALIZED | MODE_TERMINATED)
 #define SETTABLE (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP | MODE_EVENT | MODE_CONTINUOUS_TIME)
 
-typedef struct SavedState {
-    uint64_t magic;
-    struct SavedState *next;
-    uint64_t mode;
-    unsigned char model[];
-} SavedState;
-
 typedef struct {
     FmuHost host; /* first: fmu_host_new allocates the instance around it */
     fmi3LogMessageCallback logger;
     fmi3InstanceEnvironment environment;
     Mode mode;
     Model *model;
-    SavedState *saved;
+    FmuState *saved;
 } Instance;
 
 #define STATE_MAGIC 0x464d493353544154ull /* "FMI3STAT" */
@@ -241,11 +235,7 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
 void fmi3FreeInstance(fmi3Instance instance) {
     Instance *inst = (Instance *)instance;
     if (!fmu_alive((const FmuHost *)instance)) return;
-    for (SavedState *s = inst->saved, *next; s; s = next) {
-        next = s->next;
-        s->magic = 0;
-        free(s);
-    }
+    fmu_states_free_all(&inst->saved);
     model_free(inst->model);
     fmu_host_free(inst);
 }
@@ -512,44 +502,33 @@ fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance)
 #pragma GCC diagnostic ignored "-Wunused-parameter"
 #if MODEL_CAN_GET_AND_SET_STATE
 
-static SavedState **find_saved(Instance *inst, const SavedState *state) {
-    for (SavedState **link = &inst->saved; *link; link = &(*link)->next)
-        if (*link == state) return link;
-    return NULL;
-}
+#define LIVE(function, state)                                                                          \
+    if (!fmu_state_live(&inst->saved, state)) {                                                        \
+        LOG_ERROR_MSG(inst, "%s: FMUState is not a live state of this instance", function);            \
+        return fmi3Error;                                                                              \
+    }
 
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
     ENTER("fmi3GetFMUState", ANY_MODE)
     NOT_NULL("fmi3GetFMUState", FMUState, 1)
-    SavedState *s = (SavedState *)*FMUState;
-    if (s) {
-        if (!find_saved(inst, s)) {
-            LOG_ERROR_MSG(inst, "fmi3GetFMUState: *FMUState is not a state of this instance (pass NULL for a new one)");
-            return fmi3Error;
-        }
-    } else {
-        s = (SavedState *)calloc(1, sizeof *s + model_state_size());
-        if (!s) {
-            LOG_ERROR_MSG(inst, "fmi3GetFMUState: out of memory");
-            return fmi3Error;
-        }
-        s->magic = STATE_MAGIC;
-        s->next = inst->saved;
-        inst->saved = s;
+    /* the standard lets the host pass a state to overwrite */
+    if (*FMUState && !fmu_state_live(&inst->saved, *FMUState)) {
+        LOG_ERROR_MSG(inst, "fmi3GetFMUState: *FMUState is not a state of this instance (pass NULL for a new one)");
+        return fmi3Error;
     }
-    s->mode = (uint64_t)inst->mode;
-    model_save_state(inst->model, s->model);
+    FmuState *s = fmu_state_save(&inst->saved, (FmuState *)*FMUState, STATE_MAGIC, (uint64_t)inst->mode, inst->model);
+    if (!s) {
+        LOG_ERROR_MSG(inst, "fmi3GetFMUState: out of memory");
+        return fmi3Error;
+    }
     *FMUState = s;
     return fmi3OK;
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
     ENTER("fmi3SetFMUState", ANY_MODE)
-    SavedState *s = (SavedState *)FMUState;
-    if (!s || !find_saved(inst, s)) {
-        LOG_ERROR_MSG(inst, "fmi3SetFMUState: FMUState is not a live state of this instance");
-        return fmi3Error;
-    }
+    LIVE("fmi3SetFMUState", FMUState)
+    const FmuState *s = (const FmuState *)FMUState;
     inst->mode = (Mode)s->mode;
     model_restore_state(inst->model, s->model);
     return fmi3OK;
@@ -558,61 +537,33 @@ fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
     ENTER("fmi3FreeFMUState", ANY_MODE)
     NOT_NULL("fmi3FreeFMUState", FMUState, 1)
-    if (!*FMUState) return fmi3OK;
-    SavedState **link = find_saved(inst, (SavedState *)*FMUState);
-    if (!link) {
+    if (!*FMUState) return fmi3OK; /* freeing nothing is allowed */
+    if (!fmu_state_free(&inst->saved, *FMUState)) {
         LOG_ERROR_MSG(inst, "fmi3FreeFMUState: FMUState is not a live state of this instance");
         return fmi3Error;
     }
-    SavedState *s = *link;
-    *link = s->next;
-    s->magic = 0;
-    free(s);
     *FMUState = NULL;
     return fmi3OK;
 }
 
-typedef struct {
-    uint64_t magic;
-    char token[40];
-    uint64_t state_size;
-    uint64_t mode;
-} SerialHeader;
-
-#define SERIAL_SIZE (sizeof(SerialHeader) + model_state_size())
-
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {
     ENTER("fmi3SerializedFMUStateSize", ANY_MODE)
     NOT_NULL("fmi3SerializedFMUStateSize", size, 1)
-    if (!FMUState || !find_saved(inst, (SavedState *)FMUState)) {
-        LOG_ERROR_MSG(inst, "fmi3SerializedFMUStateSize: FMUState is not a live state of this instance");
-        return fmi3Error;
-    }
-    *size = SERIAL_SIZE;
+    LIVE("fmi3SerializedFMUStateSize", FMUState)
+    *size = fmu_state_serialized_size();
     return fmi3OK;
 }
 
-fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
-                                 size_t size) {
+fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[], size_t size) {
     ENTER("fmi3SerializeFMUState", ANY_MODE)
     NOT_NULL("fmi3SerializeFMUState", serializedState, 1)
-    SavedState *s = (SavedState *)FMUState;
-    if (!s || !find_saved(inst, s)) {
-        LOG_ERROR_MSG(inst, "fmi3SerializeFMUState: FMUState is not a live state of this instance");
+    LIVE("fmi3SerializeFMUState", FMUState)
+    if (size < fmu_state_serialized_size()) {
+        LOG_ERROR_MSG(inst, "fmi3SerializeFMUState: the buffer holds %zu bytes, %zu are needed", size,
+                      fmu_state_serialized_size());
         return fmi3Error;
     }
-    if (size < SERIAL_SIZE) {
-        LOG_ERROR_MSG(inst, "fmi3SerializeFMUState: the buffer holds %zu bytes, %zu are needed", size, SERIAL_SIZE);
-        return fmi3Error;
-    }
-    SerialHeader header;
-    memset(&header, 0, sizeof header);
-    header.magic = STATE_MAGIC;
-    strncpy(header.token, MODEL_GUID, sizeof header.token - 1);
-    header.state_size = model_state_size();
-    header.mode = s->mode;
-    memcpy(serializedState, &header, sizeof header);
-    memcpy(serializedState + sizeof header, s->model, model_state_size());
+    fmu_state_serialize((const FmuState *)FMUState, STATE_MAGIC, (unsigned char *)serializedState);
     return fmi3OK;
 }
 
@@ -621,34 +572,26 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     ENTER("fmi3DeserializeFMUState", ANY_MODE)
     NOT_NULL("fmi3DeserializeFMUState", serializedState, 1)
     NOT_NULL("fmi3DeserializeFMUState", FMUState, 1)
-    SerialHeader header;
-    if (size != SERIAL_SIZE) {
-        LOG_ERROR_MSG(inst, "fmi3DeserializeFMUState: expected %zu bytes, got %zu", SERIAL_SIZE, size);
-        return fmi3Error;
-    }
-    memcpy(&header, serializedState, sizeof header);
-    if (header.magic != STATE_MAGIC || header.state_size != model_state_size() ||
-        strncmp(header.token, MODEL_GUID, sizeof header.token) != 0) {
-        LOG_ERROR_MSG(inst, "fmi3DeserializeFMUState: the bytes are not a state serialized by this FMU");
+    if (size != fmu_state_serialized_size()) {
+        LOG_ERROR_MSG(inst, "fmi3DeserializeFMUState: expected %zu bytes, got %zu", fmu_state_serialized_size(), size);
         return fmi3Error;
     }
     const unsigned allowed_modes = inst->host.model_exchange
         ? (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_EVENT | MODE_CONTINUOUS_TIME | MODE_TERMINATED)
         : (MODE_INSTANTIATED | MODE_INITIALIZATION | MODE_STEP | MODE_STEP_DISCARDED | MODE_TERMINATED);
-    const char *why = NULL;
-    if (header.mode > ANY_MODE || !(header.mode & allowed_modes) || (header.mode & (header.mode - 1)))
-        why = "its instance state is not one of this interface type";
-    else why = model_invalid_state(serializedState + sizeof header);
+    const unsigned char *bytes = (const unsigned char *)serializedState;
+    int corrupt = 0;
+    const char *why = fmu_state_check_serialized(bytes, STATE_MAGIC, allowed_modes, &corrupt);
     if (why) {
-        LOG_ERROR_MSG(inst, "fmi3DeserializeFMUState: the serialized state is corrupt: %s", why);
+        LOG_ERROR_MSG(inst, "fmi3DeserializeFMUState: %s%s", corrupt ? "the serialized state is corrupt: " : "", why);
         return fmi3Error;
     }
-    fmi3FMUState state = NULL;
-    fmi3Status status = fmi3GetFMUState(instance, &state);
-    if (status != fmi3OK) return status;
-    ((SavedState *)state)->mode = header.mode;
-    memcpy(((SavedState *)state)->model, serializedState + sizeof header, model_state_size());
-    *FMUState = state;
+    FmuState *s = fmu_state_deserialize(&inst->saved, STATE_MAGIC, bytes);
+    if (!s) {
+        LOG_ERROR_MSG(inst, "fmi3DeserializeFMUState: out of memory");
+        return fmi3Error;
+    }
+    *FMUState = s;
     return fmi3OK;
 }
 

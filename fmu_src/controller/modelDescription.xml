@@ -16,6 +16,7 @@
       <File name="controller_model.c"/>
       <File name="fmi2_layer.c"/>
       <File name="fmu_support.c"/>
+      <File name="fmu_states.c"/>
     </SourceFiles>
   </CoSimulation>
 
