@@ -67,3 +67,56 @@ def test_bad_values_of_the_new_inputs_are_refused_and_change_nothing(slave):
     assert list(s.getReal([s.vrs["density_offset"], s.vrs["battery_position"]])) == [0.0, 0.0]
     s.doStep(0.0, 10.0)
     assert np.isfinite(s.getReal([s.vrs["z"]])[0])
+
+
+
+UP_CROSSING, DOWN_CROSSING = 75.0, 150.0 + 2.5 / 0.012
+
+
+def fly_ballast_past_the_ends(fmu, tolerance, points):
+    """A ballast command that a master ramps past the tank's ends at 0.012 kg/s (the pump follows
+    0.05 kg/s): up from 2.2 kg at t = 50 s through tank_capacity (2.5 kg) at t = 75 s, held there
+    from the next point, and from t = 150 s down through 0 at t = 358.3 s. At each communication point
+    the master sets the command with its slope as input derivative, or, once the command is at an
+    end, the end with slope 0. Returns x, z and tank_mass at every multiple of 10 s."""
+    from fmpy import read_model_description
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    folder = extract(str(fmu))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier)
+    s.instantiate()
+    s.setReal([vr["tolerance"], vr["ballast_mass"]], [tolerance, 2.2])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    track = []
+    for t, t_next in zip(points[:-1], points[1:]):
+        raw, slope = (2.2, 0.0) if t < 50 else (2.2 + 0.012 * (t - 50), 0.012) if t < 150 else \
+                     (2.5 - 0.012 * (t - 150), -0.012)
+        if (raw >= 2.5 - 1e-12 and slope >= 0) or (raw <= 1e-12 and slope <= 0):  # at an end, going out
+            raw, slope = min(max(raw, 0.0), 2.5), 0.0
+        s.setReal([vr["ballast_mass"]], [raw])
+        s.setRealInputDerivatives([vr["ballast_mass"]], [1], [slope])
+        assert s.doStep(currentCommunicationPoint=t, communicationStepSize=t_next - t) is None
+        if abs(t_next / 10 - round(t_next / 10)) < 1e-9:
+            track.append(s.getReal([vr["x"], vr["z"], vr["tank_mass"]]))
+    s.terminate()
+    s.freeInstance()
+    return np.array(track)
+
+
+def test_a_ballast_ramp_past_the_tank_ends_is_clamped_on_its_kink(fmu):
+    """The physics clamps the command into [0, tank_capacity]; where a ramp crosses an end inside a
+    communication step, the clamp's kink is located like the pump's (switching functions 5 and 6).
+    Flown at 10 s points, the flight then equals the one whose master adds the two crossings as
+    communication points (no kink inside a step) to within the tolerance, at every tolerance.
+    Measured: 3.1e-7, 3.8e-10, 6.2e-12 m at 1e-6, 1e-8, 1e-10; stepping across the clamp's kinks
+    gave 4.1e-6, 1.4e-7, 4.4e-9 m."""
+    stop = 450.0
+    tens = np.arange(0.0, stop + 10, 10.0)
+    for tolerance in (1e-6, 1e-8, 1e-10):
+        across = fly_ballast_past_the_ends(fmu, tolerance, tens)
+        on_points = fly_ballast_past_the_ends(fmu, tolerance, np.union1d(tens, [UP_CROSSING, DOWN_CROSSING]))
+        assert abs(on_points[14, 2] - 2.5) < 1e-6 and abs(on_points[-1, 2]) < 1e-6  # full at 150 s, empty at the end
+        difference = np.max(np.abs(across[:, :2] - on_points[:, :2]))
+        assert difference < tolerance, (tolerance, difference)

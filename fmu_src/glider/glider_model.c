@@ -96,12 +96,11 @@ static int input_index(unsigned vr) {
     return -1;
 }
 
-/* Input j at time t: the value set, plus its ramp; the ballast command clamped into the tank. */
+/* Input j at time t: the value set, plus its ramp. A ballast ramp may run past the tank's ends
+ * between communication points: the physics clamps it there, as a located kink. */
 static double input_at(const Model *m, int j, double t) {
     const Core *k = &m->core;
-    double value = k->values[INPUT_VRS[j]] + k->rate[j] * (t - k->since[j]);
-    if (INPUT_VRS[j] == VR_ballast_mass) clamp_command(m->params.tank_capacity, &value);
-    return value;
+    return k->values[INPUT_VRS[j]] + k->rate[j] * (t - k->since[j]);
 }
 
 /* Every input at time t, as the physics takes them. */

@@ -26,36 +26,43 @@ double glider_tank_x(const GliderParams *p, double tank_mass) {
     return p->x_CB_tank_empty + p->tank_x_per_kg * tank_mass;
 }
 
-/* A rate limit clamp(u, -limit, +limit) on one branch: side = (sign of u - limit, sign of u + limit)
- * holds it on that branch, continued past the kink (see glider_derivatives_on_branch); side NULL or 0:
- * the plain clamp. */
-static double limited_rate(double u, double limit, const signed char *side) {
+/* A limit clamp(u, lo, hi) on one branch: side = (sign of u - hi, sign of u - lo) holds it on that
+ * branch, continued past the kink (see glider_derivatives_on_branch); side NULL or 0: the plain clamp. */
+static double limited(double u, double lo, double hi, const signed char *side) {
     if (side && side[0] && side[1]) {
-        if (side[0] > 0) return limit;
-        if (side[1] < 0) return -limit;
+        if (side[0] > 0) return hi;
+        if (side[1] < 0) return lo;
         return u;
     }
-    if (u > limit) return limit;
-    if (u < -limit) return -limit;
+    if (u > hi) return hi;
+    if (u < lo) return lo;
     return u;
 }
 
+/* The commanded tank mass, within [0, tank_capacity]: a ramp set by the master may run past either
+ * end between communication points, and the clamp is a kink there (switching functions 4 and 5). */
+static double tank_command(const GliderParams *p, const GliderInputs *in, const signed char *side) {
+    return limited(in->ballast_mass, 0.0, p->tank_capacity, side ? side + 4 : NULL);
+}
+
 double glider_pump_flow(const GliderParams *p, double tank_mass, double command) {
-    return limited_rate((command - tank_mass) * p->inv_pump_time_constant, p->pump_rate, NULL);
+    return limited((command - tank_mass) * p->inv_pump_time_constant, -p->pump_rate, p->pump_rate, NULL);
 }
 
 double glider_battery_rate(const GliderParams *p, double offset, double command) {
-    return limited_rate((command - offset) * p->inv_battery_time_constant, p->battery_speed, NULL);
+    return limited((command - offset) * p->inv_battery_time_constant, -p->battery_speed, p->battery_speed, NULL);
 }
 
 void glider_switching_functions(const GliderParams *p, const double *state, const GliderInputs *in,
                                 double out[GLIDER_N_SWITCHES]) {
-    double flow = (in->ballast_mass - state[STATE_TANK_MASS]) * p->inv_pump_time_constant;  /* as the pump law */
+    double flow = (tank_command(p, in, NULL) - state[STATE_TANK_MASS]) * p->inv_pump_time_constant;  /* as the pump law */
     double speed = (in->battery_position - state[STATE_BATTERY]) * p->inv_battery_time_constant;
     out[0] = flow - p->pump_rate;
     out[1] = flow + p->pump_rate;
     out[2] = speed - p->battery_speed;
     out[3] = speed + p->battery_speed;
+    out[4] = in->ballast_mass - p->tank_capacity;
+    out[5] = in->ballast_mass;
 }
 
 /* Quintic smoothstep in xi = (z - surface_z) / hull_height + 1/2, the immersed share of the
@@ -82,11 +89,11 @@ static void mass_properties(const GliderParams *p, double tank_mass, double b, c
     o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t)
          + p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h)
          + p->battery_mass * b * (2.0 * p->battery_x + b);
-    o->tank_mass_rate = limited_rate((in->ballast_mass - tank_mass) * p->inv_pump_time_constant, p->pump_rate,
-                                     side);
+    o->tank_mass_rate = limited((tank_command(p, in, side) - tank_mass) * p->inv_pump_time_constant, -p->pump_rate,
+                                p->pump_rate, side);
     o->x_CB_tank_rate = p->tank_x_per_kg * o->tank_mass_rate;
-    o->battery_rate = limited_rate((in->battery_position - b) * p->inv_battery_time_constant, p->battery_speed,
-                                   side ? side + 2 : NULL);
+    o->battery_rate = limited((in->battery_position - b) * p->inv_battery_time_constant, -p->battery_speed,
+                              p->battery_speed, side ? side + 2 : NULL);
 }
 
 /*

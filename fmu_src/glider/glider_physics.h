@@ -44,7 +44,7 @@ void glider_derive(GliderParams *p);
 
 /* The commands: the two inputs. */
 typedef struct {
-    double ballast_mass;      /* kg of water commanded in the tank */
+    double ballast_mass;      /* kg of water commanded in the tank; the physics clamps it into [0, tank_capacity] */
     double battery_position;  /* m: commanded battery offset along e1 */
     double density_offset;    /* kg/m3: in-situ water density minus rho (0: the paper's water) */
 } GliderInputs;
@@ -69,7 +69,8 @@ typedef struct {
 /* Tank CM law: linear in the fill between the empty and full positions. */
 double glider_tank_x(const GliderParams *p, double tank_mass);
 
-/* Pump law: first-order approach to the command, limited to +-pump_rate. */
+/* Pump law: first-order approach to the command (already within [0, tank_capacity]), limited to
+ * +-pump_rate. */
 double glider_pump_flow(const GliderParams *p, double tank_mass, double command);
 
 /* Battery law, like the pump's: first-order approach, limited to +-battery_speed. */
@@ -78,8 +79,10 @@ double glider_battery_rate(const GliderParams *p, double offset, double command)
 /* The right-hand side's kinks. Each rate limit of the form clamp(u, -limit, +limit) is smooth
  * except where u crosses +-limit; its two switching functions u - limit and u + limit are smooth
  * functions of the state and the commands, and the integrator lands on their zeros instead of
- * stepping across them. The pump gives the first two, the battery the other two. */
-#define GLIDER_N_SWITCHES 4
+ * stepping across them. The pump gives the first two, the battery the next two; the last two are
+ * the clamp of the ballast command into [0, tank_capacity] (u - tank_capacity and u), functions of
+ * the inputs alone. */
+#define GLIDER_N_SWITCHES 6
 void glider_switching_functions(const GliderParams *p, const double *state, const GliderInputs *in,
                                 double out[GLIDER_N_SWITCHES]);
 
