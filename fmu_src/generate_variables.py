@@ -244,6 +244,9 @@ def generate(model_description_path):
     out.append(f"#define MODEL_CAN_INTERPOLATE_INPUTS {flag(cs, 'canInterpolateInputs')}")
     out.append(f"#define N_MODEL_INPUTS {len(input_vrs)}")
     out.append(f"#define MODEL_INPUT_VRS {{{', '.join(map(str, input_vrs))}}}")
+    out.append("/* Each input's place in MODEL_INPUT_VRS, so that the model need not search for it. */")
+    for j, r in enumerate(r for r in rows if r["causality"] == "input"):
+        out.append(f"#define INPUT_{r['name']} {j}")
     out.append("/* The value references FMI 3.0 adds (generate_fmi3.py): time, and each input's rate. */")
     out.append(f"#define FMI3_TIME_VR {generate_fmi3.TIME_VR}u")
     out.append(f"#define FMI3_RATE_VR_OFFSET {generate_fmi3.RATE_VR_OFFSET}u")

@@ -33,11 +33,12 @@ def test_the_paper_flight_floats_at_a_surface_instead_of_flying_out_of_the_water
     free = fly(PaperSchedule(), 1000, 1.0, fmu=fmu)
     assert free["z"].min() < surface_z - P["hull_height"] / 2  # without a surface it leaves the water
     floating = fly(PaperSchedule(), 1000, 1.0, dict(surface_z=surface_z), fmu)
-    # Deep, the flight is the paper's to the bit; near the surface the hull stays in the water
-    # and rises to the depth at which it floats.
+    # Deep, the flight is the paper's (far below the tolerance: the integrator's long steps through
+    # a hold may reach the surface before the glider does, and choose their sizes by it; measured
+    # 1.5e-10 m); near the surface the hull stays in the water and rises to the depth at which it floats.
     deep = floating["time"] < 400
     for name in ("x", "z", "theta", "speed"):
-        assert np.array_equal(floating[name][deep], free[name][deep]), name
+        np.testing.assert_allclose(floating[name][deep], free[name][deep], rtol=0, atol=1e-8, err_msg=name)
     assert floating["displaced_volume"].min() > 0.9 * P["v"]
     z_rest, _ = floating_equilibrium(LIGHT, surface_z)
     # Not quite settled in the half-minute before the pump turns it heavy again: rising to z_rest.

@@ -105,8 +105,8 @@ static double input_at(const Model *m, int j, double t) {
 
 /* Every input at time t, as the physics takes them. */
 static GliderInputs inputs_at(const Model *m, double t) {
-    GliderInputs in = {input_at(m, input_index(VR_ballast_mass), t), input_at(m, input_index(VR_battery_position), t),
-                       input_at(m, input_index(VR_density_offset), t)};
+    GliderInputs in = {input_at(m, INPUT_ballast_mass, t), input_at(m, INPUT_battery_position, t),
+                       input_at(m, INPUT_density_offset, t)};
     return in;
 }
 
@@ -447,9 +447,6 @@ const char *model_invalid_state(const void *bytes) {
     Core core;
     memcpy(&core, bytes, sizeof core);
     const Core *k = &core;
-    if ((k->solver.dim != 0 && k->solver.dim != GLIDER_N_STATES) ||
-        (k->solver.method != ODE_DOPRI5 && k->solver.method != ODE_ROS34PW2))
-        return "its integrator is not this model's";
     for (int i = 0; i < N_VARIABLES; i++)
         if (!isfinite(k->values[i])) return "it holds a non-finite value";
     for (int i = 0; i < GLIDER_N_STATES; i++)
@@ -459,26 +456,6 @@ const char *model_invalid_state(const void *bytes) {
         if (!isfinite(k->rate[j]) || !isfinite(k->since[j]) || !isfinite(k->integrated_value[j]) ||
             !isfinite(k->integrated_rate[j]) || !isfinite(k->integrated_time[j]))
             return "it holds a non-finite time";
-    const OdeSolver *s = &k->solver;
-    if (!isfinite(s->err_old) || !isfinite(s->err_old_beta) || !isfinite(s->h_stiff) || !isfinite(s->fsal_t))
-        return "its integrator memory is not finite";
-    for (int i = 0; i < ODE_N_SWITCHES; i++)
-        if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
-    if (!isfinite(s->w_h) || !isfinite(s->t_ahead) || !isfinite(s->dense_t0) || !isfinite(s->dense_h) ||
-        (s->ahead && !(s->dense_h > 0.0 && s->t_ahead > k->time)))
-        return "its integrator memory is not finite";
-    for (int i = 0; i < GLIDER_N_STATES; i++) {
-        if (!isfinite(s->y_ahead[i])) return "its integrator memory is not finite";
-        for (int j = 0; j < 5; j++)
-            if (!isfinite(s->dense[j][i])) return "its integrator memory is not finite";
-    }
-    for (int i = 0; i < GLIDER_N_STATES; i++)
-        for (int j = 0; j < GLIDER_N_STATES; j++)
-            if (!isfinite(s->w_inverse[i][j])) return "its integrator memory is not finite";
-    for (int i = 0; i < GLIDER_N_STATES; i++) {
-        if (!isfinite(s->fsal[i])) return "its integrator memory is not finite";
-        for (int j = 0; j < GLIDER_N_STATES; j++)
-            if (!isfinite(s->jacobian[i][j])) return "its integrator memory is not finite";
-    }
-    return NULL;
+    if (k->solver.ahead && !(k->solver.t_ahead > k->time)) return "its integrator memory is not finite";
+    return ode_invalid(&k->solver);
 }

@@ -82,7 +82,7 @@ static void mass_properties(const GliderParams *p, double tank_mass, double b, c
     double x_t = glider_tank_x(p, tank_mass);
     double z_t = p->z_CB_tank;
     o->M = p->m_h + tank_mass;
-    double inv_M = 1.0 / o->M;
+    double inv_M = o->inv_M = 1.0 / o->M;
     o->x_CB_tank = x_t;
     o->x_CB_CM = (p->m_h * p->x_CB_h + tank_mass * x_t + p->battery_mass * b) * inv_M;
     o->z_CB_CM = (p->m_h * p->z_CB_h + tank_mass * z_t) * inv_M;
@@ -113,7 +113,8 @@ static void velocities_from_momenta(const GliderParams *p, const double *s, Glid
     double p2 = s[STATE_P_W];
     double p3 = s[STATE_H_Q] - m_t * p->z_CB_tank * o->x_CB_tank_rate - m_b * p->battery_z * o->battery_rate;
     double Mz = M * zc, Mx = M * xc;
-    double inv_U = 1.0 / m_U, inv_W = 1.0 / m_W;
+    /* without added mass m_U = m_W = M exactly: no more divisions */
+    double inv_U = p->added_mass_U != 0.0 ? 1.0 / m_U : o->inv_M, inv_W = p->added_mass_W != 0.0 ? 1.0 / m_W : o->inv_M;
     double pivot = o->I + p->added_inertia_Q - Mz * Mz * inv_U - Mx * Mx * inv_W;
     o->Q = (p3 - Mz * p1 * inv_U + Mx * p2 * inv_W) / pivot;
     o->U = (p1 - Mz * o->Q) * inv_U;
@@ -149,7 +150,9 @@ static void evaluate(const GliderParams *p, const double *s, const GliderInputs 
     o->density = p->rho + in->density_offset;
     velocities_from_momenta(p, s, o);
     o->speed = sqrt(o->U * o->U + o->W * o->W);
-    o->alpha = (o->speed > 0.0) ? atan2(o->W, o->U) : 0.0;  /* at rest: no flow, no angle */
+    /* atan2 by atan where the flow comes from ahead (U > 0, every glide): the same angle, for half
+     * the cost of libm's atan2. At rest: no flow, no angle. */
+    o->alpha = o->U > 0.0 ? atan(o->W / o->U) : (o->speed > 0.0) ? atan2(o->W, o->U) : 0.0;
     sin_cos(s[STATE_THETA], &o->sin_theta, &o->cos_theta);
     external_forces(p, o);
 }

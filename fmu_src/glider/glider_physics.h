@@ -51,7 +51,7 @@ typedef struct {
 
 /* Everything that follows from one state and the commands. */
 typedef struct {
-    double M;                   /* total mass, eq. (3.1) */
+    double M, inv_M;            /* total mass, eq. (3.1), and 1/M */
     double x_CB_tank;           /* tank water CM along e1 */
     double x_CB_CM, z_CB_CM;    /* glider CM from the CB, eq. (3.3)_1 */
     double I;                   /* pitch inertia about the CB, eq. (3.3)_2 */

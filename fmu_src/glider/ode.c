@@ -28,6 +28,7 @@ static const double SAFETY = 0.9, FAC_MIN = 0.2, FAC_MAX = 10.0, BETA = 0.04, ER
  * so a step above 2.8 is one held by stability. */
 static const double STIFF_H_LAMBDA = 2.8;
 static const int STIFF_VOTES = 15;
+static const int NONSTIFF_VOTES = 6;
 
 /* ------------------------------------------------------------------ ROS34PW2 */
 
@@ -53,6 +54,8 @@ static const double ROS_FAC_MAX = 6.0;
 /* A W-method keeps its order with an old Jacobian; a fresh one this often keeps it stable. */
 static const int JACOBIAN_MAX_AGE = 20;
 static const int ACCURACY_VOTES = 3;
+static const double ACCURACY_GROWTH = 1.2;
+static const double ROS_ERROR_WEIGHT = 100.0;
 
 /* ------------------------------------------------------------------ shared */
 
@@ -108,7 +111,8 @@ static double initial_step(OdeSolver *s, OdeRhs f, void *ctx, double t, const do
 }
 
 /* One Dormand-Prince step from (t, y) with k1 = f(t, y): ynew, k7 = f(t_new, ynew), the error
- * norm, and the estimate of h |lambda| (0 if it cannot be formed). */
+ * norm, and the estimate of h |lambda| (0 if it cannot be formed); the step's continuous extension
+ * into dense unless it is NULL (only a step that ends past t_end needs it). */
 static double dopri5_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double t_new, double h, const double *y,
                           const double *k1, double *ynew, double *k7, double *h_lambda, double dense[5][ODE_DIM]) {
     double k2[ODE_DIM], k3[ODE_DIM], k4[ODE_DIM], k5[ODE_DIM], k6[ODE_DIM], yt[ODE_DIM];
@@ -136,7 +140,7 @@ static double dopri5_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double t_
         den += (ynew[i] - yt[i]) * (ynew[i] - yt[i]);
     }
     *h_lambda = den > 0.0 ? h * sqrt(num / den) : 0.0;
-    for (int i = 0; i < ODE_DIM; i++) {
+    for (int i = 0; i < ODE_DIM && dense; i++) {
         double ydiff = ynew[i] - y[i], bspl = h * k1[i] - ydiff;
         dense[0][i] = y[i];
         dense[1][i] = ydiff;
@@ -160,28 +164,31 @@ static void forward_jacobian(OdeSolver *s, OdeRhs f, void *ctx, double t, const 
     s->rhs_evals += ODE_DIM;
     s->jacobian_age = 0;
     s->w_h = 0.0;
-}
-
-/* W^-1 for W = I - h gamma J into s->w_inverse; 0 if W is singular. LU with partial pivoting of
- * the block of the unknowns f depends on (the active columns of J); the other columns of W are
- * unit vectors, so their unknowns follow from their rows. */
-static int invert_w(OdeSolver *s, double h) {
-    int active[ODE_DIM], passive[ODE_DIM], n = 0, n_passive = 0, pivot[ODE_DIM];
+    /* the active columns (f depends on that unknown) and the passive ones, for factor_w */
+    int n = 0, n_passive = 0;
     for (int j = 0; j < ODE_DIM; j++) {
         int zero = 1;
         for (int i = 0; i < ODE_DIM; i++)
             if (s->jacobian[i][j] != 0.0) zero = 0;
-        if (zero) passive[n_passive++] = j;
-        else active[n++] = j;
+        if (zero) s->w_passive[n_passive++] = (signed char)j;
+        else s->w_active[n++] = (signed char)j;
     }
-    double lu[ODE_DIM][ODE_DIM], inv_diag[ODE_DIM];
+    s->w_n_active = n;
+}
+
+/* Factor W = I - h gamma J into s->w_lu; 0 if W is singular. Only the block of the unknowns f
+ * depends on (the active columns of J) is factored, LU with partial pivoting; the other columns
+ * of W are unit vectors, so their unknowns follow from their rows (see solve). */
+static int factor_w(OdeSolver *s, double h) {
+    int n = s->w_n_active;
+    double (*lu)[ODE_DIM] = s->w_lu;
     for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[active[i]][active[j]];
+        for (int j = 0; j < n; j++) lu[i][j] = (i == j) - h * GAMMA * s->jacobian[s->w_active[i]][s->w_active[j]];
     for (int k = 0; k < n; k++) {
         int p = k;
         for (int i = k + 1; i < n; i++)
             if (fabs(lu[i][k]) > fabs(lu[p][k])) p = i;
-        pivot[k] = p;
+        s->w_pivot[k] = (signed char)p;
         if (!(fabs(lu[p][k]) > 0.0)) {
             s->w_h = 0.0;
             return 0;
@@ -191,50 +198,40 @@ static int invert_w(OdeSolver *s, double h) {
             lu[k][j] = lu[p][j];
             lu[p][j] = tmp;
         }
-        inv_diag[k] = 1.0 / lu[k][k];
+        s->w_inv_diag[k] = 1.0 / lu[k][k];
         for (int i = k + 1; i < n; i++) {
-            double m = lu[i][k] *= inv_diag[k];
+            double m = lu[i][k] *= s->w_inv_diag[k];
             for (int j = k + 1; j < n; j++) lu[i][j] -= m * lu[k][j];
         }
-    }
-    memset(s->w_inverse, 0, sizeof s->w_inverse);
-    for (int z = 0; z < n_passive; z++) s->w_inverse[passive[z]][passive[z]] = 1.0;  /* W e_z = e_z */
-    for (int a = 0; a < n; a++) {  /* W^-1 e_col for the active columns */
-        int col = active[a];
-        double b[ODE_DIM] = {0}, x[ODE_DIM];
-        b[col] = 1.0;
-        for (int i = 0; i < n; i++) x[i] = b[active[i]];
-        for (int k = 0; k < n; k++) {
-            double tmp = x[pivot[k]];
-            x[pivot[k]] = x[k];
-            x[k] = tmp;
-            for (int i = k + 1; i < n; i++) x[i] -= lu[i][k] * x[k];
-        }
-        for (int i = n - 1; i >= 0; i--) {
-            for (int j = i + 1; j < n; j++) x[i] -= lu[i][j] * x[j];
-            x[i] *= inv_diag[i];
-        }
-        for (int i = 0; i < n; i++) b[active[i]] = x[i];
-        for (int z = 0; z < n_passive; z++) {
-            double sum = 0.0;
-            for (int i = 0; i < n; i++) sum += s->jacobian[passive[z]][active[i]] * x[i];
-            b[passive[z]] += h * GAMMA * sum;
-        }
-        for (int i = 0; i < ODE_DIM; i++) s->w_inverse[i][col] = b[i];
     }
     s->w_h = h;
     return 1;
 }
 
-/* b := W^-1 b */
+/* b := W^-1 b: the active unknowns from the factors, then each passive one from its own row,
+ * x_p = b_p + h gamma J_pa x_a. */
 static void solve(const OdeSolver *s, double *b) {
+    int n = s->w_n_active;
     double x[ODE_DIM];
-    for (int i = 0; i < ODE_DIM; i++) {
-        double sum = 0.0;
-        for (int j = 0; j < ODE_DIM; j++) sum += s->w_inverse[i][j] * b[j];
-        x[i] = sum;
+    for (int i = 0; i < n; i++) x[i] = b[s->w_active[i]];
+    for (int k = 0; k < n; k++) {
+        int p = s->w_pivot[k];
+        double tmp = x[p];
+        x[p] = x[k];
+        x[k] = tmp;
+        for (int i = k + 1; i < n; i++) x[i] -= s->w_lu[i][k] * x[k];
     }
-    memcpy(b, x, sizeof x);
+    for (int i = n - 1; i >= 0; i--) {
+        for (int j = i + 1; j < n; j++) x[i] -= s->w_lu[i][j] * x[j];
+        x[i] *= s->w_inv_diag[i];
+    }
+    for (int i = 0; i < n; i++) b[s->w_active[i]] = x[i];
+    for (int z = n; z < ODE_DIM; z++) {
+        int row = s->w_passive[z - n];
+        double sum = 0.0;
+        for (int i = 0; i < n; i++) sum += s->jacobian[row][s->w_active[i]] * x[i];
+        b[row] += s->w_h * GAMMA * sum;
+    }
 }
 
 /* One ROS34PW2 step (Hairer and Wanner's form, Solving ODEs II, IV.7):
@@ -243,7 +240,7 @@ static void solve(const OdeSolver *s, double *b) {
 static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double h, const double *y,
                             const double *f0, const double *ft, double *ynew) {
     double k[STAGES][ODE_DIM], yt[ODE_DIM];
-    if (s->w_h != h && !invert_w(s, h)) return NAN;
+    if (s->w_h != h && !factor_w(s, h)) return NAN;
     for (int st = 0; st < STAGES; st++) {
         double c = 0.0, g = GAMMA, jv_in[ODE_DIM] = {0};
         memcpy(yt, y, sizeof yt);
@@ -262,8 +259,8 @@ static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double 
             s->rhs_evals++;
         }
         for (int i = 0; i < ODE_DIM; i++) {
-            double jv = 0.0;
-            for (int j = 0; j < ODE_DIM && st > 0; j++) jv += s->jacobian[i][j] * jv_in[j];
+            double jv = 0.0;  /* J jv_in over the active columns: the others are zero */
+            for (int a = 0; a < s->w_n_active && st > 0; a++) jv += s->jacobian[i][s->w_active[a]] * jv_in[s->w_active[a]];
             k[st][i] = h * (k[st][i] + jv) + h * h * g * ft[i];
         }
         solve(s, k[st]);
@@ -279,7 +276,7 @@ static double ros34pw2_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double 
         double r = e / error_scale(s, y[i], y1);
         err += r * r;
     }
-    return sqrt(err / ODE_DIM);
+    return ROS_ERROR_WEIGHT * sqrt(err / ODE_DIM);
 }
 
 /* ------------------------------------------------------------------ switching points */
@@ -292,6 +289,21 @@ static void hermite(double theta, double h, const double *y0, const double *f0, 
     double t2 = theta * theta, t3 = t2 * theta;
     double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
     for (int i = 0; i < ODE_DIM; i++) out[i] = h00 * y0[i] + h * h10 * f0[i] + h01 * y1[i] + h * h11 * f1[i];
+}
+
+/* The same interpolant in the form of Dormand-Prince's continuous extension (its first four
+ * coefficients are the cubic Hermite's), so that dense_output serves both methods: the Rosenbrock
+ * method's steps go past t_end too. Third order, the method's own. */
+static void hermite_form(double h, const double *y0, const double *f0, const double *y1, const double *f1,
+                         double dense[5][ODE_DIM]) {
+    for (int i = 0; i < ODE_DIM; i++) {
+        double ydiff = y1[i] - y0[i], bspl = h * f0[i] - ydiff;
+        dense[0][i] = y0[i];
+        dense[1][i] = ydiff;
+        dense[2][i] = bspl;
+        dense[3][i] = ydiff - h * f1[i] - bspl;
+        dense[4][i] = 0.0;
+    }
 }
 
 /* The side of a switching function's zero that value is on. */
@@ -348,7 +360,7 @@ static void dense_output(const OdeSolver *s, double t, double *out) {
 
 OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, double *t_io, double *y_io, double t_end,
                         long max_steps, int rhs_unchanged, int rhs_autonomous) {
-    double f0[ODE_DIM], f_new[ODE_DIM], ynew[ODE_DIM], ft[ODE_DIM], y[ODE_DIM], dense[5][ODE_DIM];
+    double f0[ODE_DIM], f_new[ODE_DIM], ynew[ODE_DIM], ft[ODE_DIM], y[ODE_DIM];
     double g0[ODE_N_SWITCHES] = {0}, g1[ODE_N_SWITCHES] = {0};
     double t = *t_io;
 
@@ -400,9 +412,9 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             return step >= max_steps ? ODE_TOO_MANY_STEPS : ODE_STEP_TOO_SMALL;
         }
         double h_min = 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(t_end));
-        /* Cut the step to land on a kink, and the Rosenbrock method's on t_end (Dormand-Prince goes
-         * past t_end, see OdeSolver), but remember the step the controller wanted. */
-        double target = s->method == ODE_DOPRI5 || t_switch < t_end ? t_switch : t_end;
+        /* Cut the step to land on a kink, but remember the step the controller wanted. Neither method
+         * cuts its steps to land on t_end: they go past it (see OdeSolver). */
+        double target = t_switch;
         double h = s->h;
         int landing = 0;
         if (t + 1.01 * h >= target) {
@@ -412,7 +424,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         double t_new = landing ? target : t + h;
         double err, h_lambda = 0.0, fac, log_err = 0.0;
         if (s->method == ODE_DOPRI5) {
-            err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda, dense);
+            err = dopri5_step(s, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda, t_new > t_end ? s->dense : NULL);
             /* one log gives both powers of err the controller needs (pow is twice as dear as exp) */
             log_err = isfinite(err) && err > 0.0 ? log(err) : 0.0;
             double fac11 = isfinite(err) ? (err > 0.0 ? exp((0.2 - 0.75 * BETA) * log_err) : 0.0) : 1.0 / FAC_MIN;
@@ -473,13 +485,16 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             }
         }
         double h_new = h * (rejected_last ? fmin(fac, 1.0) : fac);
+#ifdef ROS_H_MAX
+        if (s->method == ODE_ROS34PW2 && h_new > ROS_H_MAX) h_new = ROS_H_MAX;
+#endif
         if (s->method == ODE_DOPRI5 && !landing) {
             /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
             s->err_old = fmax(err, ERR_OLD_MIN);
             s->err_old_beta = err >= ERR_OLD_MIN ? exp(BETA * log_err) : pow(ERR_OLD_MIN, BETA);
         }
-        if (s->method == ODE_DOPRI5) {
-            memcpy(s->dense, dense, sizeof s->dense);
+        if (t_new > t_end) {  /* the call's last step: its continuous extension gives y(t_end) */
+            if (s->method == ODE_ROS34PW2) hermite_form(h, y, f0, ynew, f_new, s->dense);
             s->dense_t0 = t;
             s->dense_h = h;
         }
@@ -506,7 +521,13 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         }
 
         if (s->method == ODE_DOPRI5) {
-            s->stiff_votes = (!landing && h_lambda > STIFF_H_LAMBDA) ? s->stiff_votes + 1 : landing ? s->stiff_votes : 0;
+            /* Hairer's DOPRI5 rule: a stability-held step is a vote; six plain steps in a row reset them */
+            if (!landing && h_lambda > STIFF_H_LAMBDA) {
+                s->stiff_votes++;
+                s->nonstiff_votes = 0;
+            } else if (!landing && ++s->nonstiff_votes >= NONSTIFF_VOTES) {
+                s->stiff_votes = 0;
+            }
             if (s->stiff_votes >= STIFF_VOTES) {  /* held by stability: the Rosenbrock method goes further */
                 s->method = ODE_ROS34PW2;
                 s->h_stiff = h;
@@ -517,7 +538,9 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         } else {
             s->stiff_steps++;
             s->jacobian_age++;
-            s->accuracy_votes = s->h < s->h_stiff ? s->accuracy_votes + 1 : 0;
+            /* A vote is a step below h_stiff that is not growing: steps that grow are a transient dying
+             * out, which the Rosenbrock method is about to step over. */
+            s->accuracy_votes = s->h < s->h_stiff && s->h <= ACCURACY_GROWTH * h ? s->accuracy_votes + 1 : 0;
             if (s->accuracy_votes >= ACCURACY_VOTES) {  /* held by accuracy: back to the 5th order */
                 s->method = ODE_DOPRI5;
                 s->accuracy_votes = 0;
@@ -540,6 +563,34 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
     }
     *t_io = t_end;
     return ODE_OK;
+}
+
+const char *ode_invalid(const OdeSolver *s) {
+    if (s->dim != 0 && s->dim != ODE_DIM) return "its integrator is not this model's";
+    if (s->method != ODE_DOPRI5 && s->method != ODE_ROS34PW2) return "its integrator is not this model's";
+    for (int i = 0; i < ODE_N_SWITCHES; i++)
+        if (s->side[i] < -1 || s->side[i] > 1) return "its integrator memory is not this model's";
+    /* the factors' indices are used only while w_h is the step's h, but must never index outside */
+    if (s->w_n_active < 0 || s->w_n_active > ODE_DIM) return "its integrator memory is not this model's";
+    for (int i = 0; i < ODE_DIM; i++) {
+        if (s->w_active[i] < 0 || s->w_active[i] >= ODE_DIM || s->w_passive[i] < 0 || s->w_passive[i] >= ODE_DIM ||
+            (i < s->w_n_active && (s->w_pivot[i] < i || s->w_pivot[i] >= s->w_n_active)))
+            return "its integrator memory is not this model's";
+    }
+    const double *scalars[] = {&s->h, &s->err_old, &s->err_old_beta, &s->h_stiff, &s->fsal_t, &s->w_h, &s->t_ahead,
+                               &s->dense_t0, &s->dense_h};
+    for (unsigned i = 0; i < sizeof scalars / sizeof scalars[0]; i++)
+        if (!isfinite(*scalars[i])) return "its integrator memory is not finite";
+    for (int i = 0; i < ODE_DIM; i++) {
+        if (!isfinite(s->y_ahead[i]) || !isfinite(s->fsal[i]) || !isfinite(s->w_inv_diag[i]))
+            return "its integrator memory is not finite";
+        for (int j = 0; j < 5; j++)
+            if (!isfinite(s->dense[j][i])) return "its integrator memory is not finite";
+        for (int j = 0; j < ODE_DIM; j++)
+            if (!isfinite(s->jacobian[i][j]) || !isfinite(s->w_lu[i][j])) return "its integrator memory is not finite";
+    }
+    if (s->ahead && !(s->dense_h > 0.0)) return "its integrator memory is not finite";
+    return NULL;
 }
 
 const char *ode_status_message(OdeStatus status) {

@@ -47,7 +47,8 @@ typedef struct {
     double rtol, atol;  /* error scale atol + rtol * |y| per component */
     double h;           /* step the controller wants next; 0 lets ode_integrate choose */
     OdeMethod method;   /* the method in use */
-    int stiff_votes;    /* consecutive Dormand-Prince steps held by stability */
+    int stiff_votes;    /* Dormand-Prince steps held by stability, since the last run of plain ones */
+    int nonstiff_votes; /* consecutive Dormand-Prince steps not held by stability */
     int accuracy_votes; /* consecutive Rosenbrock steps below h_stiff */
     double h_stiff;     /* the Dormand-Prince step when it went stiff */
     double err_old;     /* previous accepted error norm, for the PI controller */
@@ -66,12 +67,14 @@ typedef struct {
     int fsal_valid;
     double jacobian[ODE_DIM][ODE_DIM];  /* for the Rosenbrock method, reused */
     int jacobian_age;                   /* steps it has served; < 0: none */
-    /* W^-1 for W = I - h gamma J, formed once per (J, h): on a steady glide every step is the same
-     * 1 s landing step, and a fixed-size product is cheaper than solving with the factors. Columns
-     * of J that are zero (f does not depend on x or z) keep W's columns unit vectors, so only the
-     * block of the other unknowns is factored. */
-    double w_inverse[ODE_DIM][ODE_DIM];
-    double w_h;                         /* the h of w_inverse; 0: none */
+    /* The LU factors of W = I - h gamma J, kept while h does not change. Columns of J that are zero
+     * (f does not depend on x or z) keep W's columns unit vectors, so only the block of the other
+     * unknowns (w_active) is factored; the passive ones follow from their own rows. */
+    double w_lu[ODE_DIM][ODE_DIM];
+    double w_inv_diag[ODE_DIM];
+    signed char w_pivot[ODE_DIM], w_active[ODE_DIM], w_passive[ODE_DIM];
+    int w_n_active;
+    double w_h;                         /* the h of the factors; 0: none */
 } OdeSolver;
 
 typedef enum {
@@ -94,5 +97,8 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *context, d
                         double t_end, long max_steps, int rhs_unchanged, int rhs_autonomous);
 
 const char *ode_status_message(OdeStatus status);
+
+/* NULL if s (restored from bytes a host handed back) is memory this solver can run on, else why not. */
+const char *ode_invalid(const OdeSolver *s);
 
 #endif
