@@ -55,6 +55,10 @@ static const double ROS_FAC_MAX = 6.0;
 static const int JACOBIAN_MAX_AGE = 20;
 static const int ACCURACY_VOTES = 3;
 static const double ACCURACY_GROWTH = 1.2;
+/* The Rosenbrock method's error estimate is of its embedded second-order solution, and its steps
+ * are long: held to the plain tolerance, its steps through the end of a transient (before a hold)
+ * left 40 times the position error of the Dormand-Prince steps around them. Weighted so, both
+ * methods keep the position to about the tolerance over an hour (bench/run.py's work-precision). */
 static const double ROS_ERROR_WEIGHT = 100.0;
 
 /* ------------------------------------------------------------------ shared */
@@ -395,6 +399,9 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
         }
         if (!same_branch || (!g && !rhs_unchanged)) s->jacobian_age = -1;
         if (!all_finite(f0)) return ODE_NOT_FINITE;
+        /* A corner: the step wanted on the old input (a hold's, minutes long) says little about the
+         * new one; start from at most the communication step. */
+        if (!rhs_unchanged && s->h > t_end - t) s->h = t_end - t;
         if (s->h <= 0.0) s->h = initial_step(s, f, ctx, t, y, f0, t_end - t);
     }
 
@@ -432,7 +439,9 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             fac = err <= 1.0 ? fmax(FAC_MIN, fmin(FAC_MAX, SAFETY * s->err_old_beta / fac11))
                              : 1.0 / fmin(1.0 / FAC_MIN, fac11 / SAFETY);
         } else {
-            if (s->jacobian_age < 0 || s->jacobian_age >= JACOBIAN_MAX_AGE || rejected_last)
+            /* after a rejection, a Jacobian formed at an earlier point is formed again here; one formed
+             * at this very point would come out the same */
+            if (s->jacobian_age < 0 || s->jacobian_age >= JACOBIAN_MAX_AGE || (rejected_last && s->jacobian_age > 0))
                 forward_jacobian(s, f, ctx, t, y, f0);
             if (!ft_valid) {
                 if (rhs_autonomous) {

@@ -15,8 +15,12 @@
  * - ROS34PW2, the Rosenbrock-W method of Rang and Angermann (BIT 45, 2005): order 3
  *   with an embedded order 2, L-stable, stiffly accurate; as a W-method it keeps
  *   its order with an old Jacobian, so one finite-difference Jacobian serves many
- *   steps. When its step falls below the step at which Dormand-Prince went stiff,
- *   accuracy rules again and Dormand-Prince takes over.
+ *   steps. When its step falls below the step at which Dormand-Prince went stiff, and
+ *   is not growing, accuracy rules again and Dormand-Prince takes over.
+ * Neither method cuts its steps to land on a communication point: the state there comes
+ * from the step's continuous extension (Dormand-Prince's own of order 4; the cubic
+ * Hermite interpolant, order 3, for the Rosenbrock method), so that a hold is crossed in
+ * steps of minutes.
  */
 #ifndef ODE_H
 #define ODE_H
@@ -56,9 +60,10 @@ typedef struct {
     long steps, rejected, rhs_evals, stiff_steps;
     long kinks;         /* switching points located and landed on */
     signed char side[ODE_N_SWITCHES];  /* the branch f is held on (0: no switching functions) */
-    /* Dormand-Prince does not cut its steps to land on t_end: its last step may end past t_end, and
-     * y(t_end) comes from the step's continuous extension (Hairer's dense output, order 4). The next
-     * call resumes from the end of that step if f is unchanged; otherwise it restarts at t_end. */
+    /* No step is cut to land on t_end: the last step may end past t_end, and y(t_end) comes from
+     * the step's continuous extension (Hairer's dense output of order 4 for Dormand-Prince, the cubic
+     * Hermite for the Rosenbrock method). The next call resumes from the end of that step if f is
+     * unchanged; otherwise it restarts at t_end, with a step of at most the communication step. */
     int ahead;                          /* the last step ended at t_ahead > the t_end returned */
     double t_ahead, y_ahead[ODE_DIM];
     double dense_t0, dense_h, dense[5][ODE_DIM];  /* the continuous extension of that step */
