@@ -145,6 +145,17 @@ def main():
         c["ns_per_evaluation"] = 1e9 * c["wall_time"] / c["rhs_evaluations"]
         c["instructions"] = instructions(driver, name)
         c_level[name] = c
+    # ... and again with another core busy (a process that only spins), as on a shared machine
+    burner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.2)
+        for name in SCHEDULES:
+            busy = c_flight(driver, repeat=repeat * 3, schedule=name)
+            c_level[name]["busy_wall_time"] = busy["wall_time"]
+            c_level[name]["busy_simulated_seconds_per_wall_second"] = HOUR / busy["wall_time"]
+    finally:
+        burner.kill()
+        burner.wait()
     results["c_level"] = c_level
     c = c_level["paper"]
 
@@ -223,7 +234,9 @@ def main():
         **{"c_level_1.2e6_simulated_seconds_per_second_paper":
            c_level["paper"]["simulated_seconds_per_wall_second"] >= 1.2e6,
            "c_level_1.2e6_simulated_seconds_per_second_trapezoid":
-           c_level["trapezoid"]["simulated_seconds_per_wall_second"] >= 1.2e6},
+           c_level["trapezoid"]["simulated_seconds_per_wall_second"] >= 1.2e6,
+           "c_level_1.2e6_simulated_seconds_per_second_both_with_another_core_busy":
+           all(c_level[n]["busy_simulated_seconds_per_wall_second"] >= 1.2e6 for n in SCHEDULES)},
         trapezoid_error_over_1000_s_below_1e_6_m=default_row["trapezoid"]["error_over_1000_s"] <= 1e-6,
         fmu_at_most_a_quarter_of_fmpy_run_at_1s=fmpy_1s["fmu_share"] <= 0.25,
         fmpy_20x_faster_than_scipy=all(b["ratio_to_fmpy_1s"] >= 20 for b in baseline),
@@ -243,6 +256,7 @@ def markdown(r):
 
     row("wall time for 1 h", lambda c: f"{c['wall_time'] * 1e3:.2f} ms")
     row("simulated seconds per wall second", lambda c: f"{c['simulated_seconds_per_wall_second']:.3g}")
+    row("the same with another core busy", lambda c: f"{c['busy_simulated_seconds_per_wall_second']:.3g}")
     row("instructions (callgrind)", lambda c: f"{c['instructions'] / 1e6:.1f} M" if c["instructions"] else "n/a")
     row("integrator steps (of them Rosenbrock)", lambda c: f"{c['integrator_steps']:.0f} ({c['stiff_steps']:.0f})")
     row("right-hand-side evaluations", lambda c: f"{c['rhs_evaluations']:.0f}")

@@ -20,6 +20,9 @@ void glider_derive(GliderParams *p) {
     p->inv_pump_time_constant = 1.0 / p->pump_time_constant;
     p->inv_battery_time_constant = 1.0 / p->battery_time_constant;
     p->inv_hull_height = 1.0 / p->hull_height;
+    p->hull_moment_x = p->m_h * p->x_CB_h;
+    p->hull_moment_z = p->m_h * p->z_CB_h;
+    p->hull_inertia_offset = p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h);
 }
 
 double glider_tank_x(const GliderParams *p, double tank_mass) {
@@ -84,10 +87,9 @@ static void mass_properties(const GliderParams *p, double tank_mass, double b, c
     o->M = p->m_h + tank_mass;
     double inv_M = o->inv_M = 1.0 / o->M;
     o->x_CB_tank = x_t;
-    o->x_CB_CM = (p->m_h * p->x_CB_h + tank_mass * x_t + p->battery_mass * b) * inv_M;
-    o->z_CB_CM = (p->m_h * p->z_CB_h + tank_mass * z_t) * inv_M;
-    o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t)
-         + p->m_h * (p->x_CB_h * p->x_CB_h + p->z_CB_h * p->z_CB_h)
+    o->x_CB_CM = (p->hull_moment_x + tank_mass * x_t + p->battery_mass * b) * inv_M;
+    o->z_CB_CM = (p->hull_moment_z + tank_mass * z_t) * inv_M;
+    o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t) + p->hull_inertia_offset
          + p->battery_mass * b * (2.0 * p->battery_x + b);
     o->tank_mass_rate = limited((tank_command(p, in, side) - tank_mass) * p->inv_pump_time_constant, -p->pump_rate,
                                 p->pump_rate, side);

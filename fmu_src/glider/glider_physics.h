@@ -37,6 +37,8 @@ typedef struct {
     double surface_z, hull_height;                      /* sea surface (not in the paper) */
     /* derived by glider_derive(), so that the right-hand side does not divide by constants */
     double tank_x_per_kg, inv_pump_time_constant, inv_battery_time_constant, inv_hull_height;
+    double hull_moment_x, hull_moment_z;  /* m_h x_CB_h and m_h z_CB_h */
+    double hull_inertia_offset;           /* m_h (x_CB_h^2 + z_CB_h^2): the hull's CM inertia moved to the CB */
 } GliderParams;
 
 /* Fill the derived fields of p; call after setting the parameters. */

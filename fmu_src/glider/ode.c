@@ -60,6 +60,9 @@ static const double ACCURACY_GROWTH = 1.2;
  * left 40 times the position error of the Dormand-Prince steps around them. Weighted so, both
  * methods keep the position to about the tolerance over an hour (bench/run.py's work-precision). */
 static const double ROS_ERROR_WEIGHT = 100.0;
+/* So weighted, the Rosenbrock method's first step after Dormand-Prince's stiff ones is about 0.4 of
+ * theirs (the full step was rejected twice at nearly every hand-over). */
+static const double ROS_FIRST_STEP = 0.4;
 
 /* ------------------------------------------------------------------ shared */
 
@@ -540,6 +543,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             if (s->stiff_votes >= STIFF_VOTES) {  /* held by stability: the Rosenbrock method goes further */
                 s->method = ODE_ROS34PW2;
                 s->h_stiff = h;
+                s->h = ROS_FIRST_STEP * h;
                 s->stiff_votes = 0;
                 s->accuracy_votes = 0;
                 s->jacobian_age = -1;
