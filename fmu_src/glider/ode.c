@@ -480,7 +480,7 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             double t_zero = locate_switch(s, g, ctx, t, h, y, f0, ynew, f_new, g0, g1, &which);
             if (which >= 0 && t_zero - t > h_min) {
                 /* A kink inside the step: throw the step away and land on the kink. The step size the
-                 * controller wanted stays, as for a communication point. */
+                 * controller wanted stays. */
                 t_switch = t_zero;
                 switch_which = which;
                 continue;

@@ -825,6 +825,17 @@ static void random_session(int calls, int *counts) {
                            fmi2FMUstate copy = NULL;
                            fmi2Status d = api.fmi2DeSerializeFMUstate(c, bytes, size, &copy);
                            EXPECT(valid_status(d), "deserialize returned %d", (int)d);
+                           if (d == fmi2OK && (next_random() & 1)) {
+                               /* a state that passed the checks, flipped bit and all, must fly or be
+                                  refused, never crash (the integrator's indices are checked too) */
+                               fmi2Status r = api.fmi2SetFMUstate(c, copy);
+                               EXPECT(valid_status(r), "set of a deserialized state returned %d", (int)r);
+                               if (r == fmi2OK) {
+                                   api.fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t);
+                                   r = api.fmi2DoStep(c, t, 0.5, fmi2True);
+                                   EXPECT(valid_status(r), "doStep after a deserialized state returned %d", (int)r);
+                               }
+                           }
                            if (d == fmi2OK) api.fmi2FreeFMUstate(c, &copy);
                            free(bytes);
                        }
