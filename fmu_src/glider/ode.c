@@ -497,9 +497,6 @@ OdeStatus ode_integrate(OdeSolver *s, OdeRhs f, OdeSwitching g, void *ctx, doubl
             }
         }
         double h_new = h * (rejected_last ? fmin(fac, 1.0) : fac);
-#ifdef ROS_H_MAX
-        if (s->method == ODE_ROS34PW2 && h_new > ROS_H_MAX) h_new = ROS_H_MAX;
-#endif
         if (s->method == ODE_DOPRI5 && !landing) {
             /* A step cut short to land is tiny in error for its size: keep it out of the PI memory. */
             s->err_old = fmax(err, ERR_OLD_MIN);
