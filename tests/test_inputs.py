@@ -69,6 +69,34 @@ def test_bad_values_of_the_new_inputs_are_refused_and_change_nothing(slave):
     assert np.isfinite(s.getReal([s.vrs["z"]])[0])
 
 
+def test_a_density_ramp_that_would_reach_zero_inside_a_step_is_refused(fmu, tmp_path):
+    """A value of density_offset at or below -rho is refused when set; a ramp (input derivative)
+    that would cross it inside the step is refused by that doStep, with the reason logged, and the
+    state stays where the step began."""
+    from harness.simulate import _callbacks
+    folder = extract(str(fmu), str(tmp_path / "fmu"))
+    md = model_description(str(tmp_path / "fmu" / "modelDescription.xml"))
+    messages = []
+    s = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier="Glider", instanceName="ramp")
+    s.instantiate(loggingOn=False, callbacks=_callbacks(messages))
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.doStep(0.0, 10.0)
+    z = s.getReal([vrs["z"]])[0]
+    s.setRealInputDerivatives([vrs["density_offset"]], [1], [-100.0])  # 0 kg/m3 - 10 s * 100 kg/m3/s stays above -1025
+    s.doStep(10.0, 10.0)
+    assert s.getReal([vrs["density_offset"]])[0] == 0.0
+    z_before = s.getReal([vrs["z"]])[0]
+    assert z_before != z  # both steps flew
+    with pytest.raises(Exception):
+        s.doStep(20.0, 20.0)  # -1000 - 20 * 100 = -3000 kg/m3 would cross -rho
+    assert any("density_offset ramp" in m and "must stay positive" in m for m in messages), messages
+    assert s.getReal([vrs["z"]])[0] == z_before
+    s.freeInstance()
+
+
 
 UP_CROSSING, DOWN_CROSSING = 75.0, 150.0 + 2.5 / 0.012
 

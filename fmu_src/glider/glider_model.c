@@ -351,6 +351,15 @@ FmuStatus model_do_step(Model *m, const char *function, double t, double h) {
                       k->stop_time);
         return FMU_ERROR;
     }
+    /* set values are checked when set; a ramp could still take the water's density through zero
+     * inside the step (it is linear, so its end tells) */
+    double density_end = k->values[VR_rho] + input_at(m, INPUT_density_offset, t_end);
+    if (!(density_end > 0.0)) {
+        LOG_ERROR_MSG(m, "%s: the density_offset ramp (%g kg/m3/s) would make the water's density rho + "
+                         "density_offset %g kg/m3 by the end of the step at %.17g s; it must stay positive",
+                      function, k->rate[INPUT_density_offset], density_end, t_end);
+        return FMU_ERROR;
+    }
 #ifdef GLIDER_BENCH_NULL_STEP
     /* bench/run.py builds this variant to measure the importer's own cost: no physics at all. */
     k->time = t_end;
