@@ -48,18 +48,20 @@ static double tank_command(const GliderParams *p, const GliderInputs *in, const 
     return limited(in->ballast_mass, 0.0, p->tank_capacity, side ? side + 4 : NULL);
 }
 
-double glider_pump_flow(const GliderParams *p, double tank_mass, double command) {
-    return limited((command - tank_mass) * p->inv_pump_time_constant, -p->pump_rate, p->pump_rate, NULL);
+/* What the pump and the battery laws ask for before their rate limits: the first-order approach
+ * to the command. The laws below and their switching functions share these. */
+static double pump_demand(const GliderParams *p, double tank_mass, const GliderInputs *in, const signed char *side) {
+    return (tank_command(p, in, side) - tank_mass) * p->inv_pump_time_constant;
 }
 
-double glider_battery_rate(const GliderParams *p, double offset, double command) {
-    return limited((command - offset) * p->inv_battery_time_constant, -p->battery_speed, p->battery_speed, NULL);
+static double battery_demand(const GliderParams *p, double offset, const GliderInputs *in) {
+    return (in->battery_position - offset) * p->inv_battery_time_constant;
 }
 
 void glider_switching_functions(const GliderParams *p, const double *state, const GliderInputs *in,
                                 double out[GLIDER_N_SWITCHES]) {
-    double flow = (tank_command(p, in, NULL) - state[STATE_TANK_MASS]) * p->inv_pump_time_constant;  /* as the pump law */
-    double speed = (in->battery_position - state[STATE_BATTERY]) * p->inv_battery_time_constant;
+    double flow = pump_demand(p, state[STATE_TANK_MASS], in, NULL);
+    double speed = battery_demand(p, state[STATE_BATTERY], in);
     out[0] = flow - p->pump_rate;
     out[1] = flow + p->pump_rate;
     out[2] = speed - p->battery_speed;
@@ -91,11 +93,9 @@ static void mass_properties(const GliderParams *p, double tank_mass, double b, c
     o->z_CB_CM = (p->hull_moment_z + tank_mass * z_t) * inv_M;
     o->I = p->I_CM_h + tank_mass * (x_t * x_t + z_t * z_t) + p->hull_inertia_offset
          + p->battery_mass * b * (2.0 * p->battery_x + b);
-    o->tank_mass_rate = limited((tank_command(p, in, side) - tank_mass) * p->inv_pump_time_constant, -p->pump_rate,
-                                p->pump_rate, side);
+    o->tank_mass_rate = limited(pump_demand(p, tank_mass, in, side), -p->pump_rate, p->pump_rate, side);
     o->x_CB_tank_rate = p->tank_x_per_kg * o->tank_mass_rate;
-    o->battery_rate = limited((in->battery_position - b) * p->inv_battery_time_constant, -p->battery_speed,
-                              p->battery_speed, side ? side + 2 : NULL);
+    o->battery_rate = limited(battery_demand(p, b, in), -p->battery_speed, p->battery_speed, side ? side + 2 : NULL);
 }
 
 /*

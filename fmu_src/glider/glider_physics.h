@@ -71,12 +71,9 @@ typedef struct {
 /* Tank CM law: linear in the fill between the empty and full positions. */
 double glider_tank_x(const GliderParams *p, double tank_mass);
 
-/* Pump law: first-order approach to the command (already within [0, tank_capacity]), limited to
- * +-pump_rate. */
-double glider_pump_flow(const GliderParams *p, double tank_mass, double command);
-
-/* Battery law, like the pump's: first-order approach, limited to +-battery_speed. */
-double glider_battery_rate(const GliderParams *p, double offset, double command);
+/* The pump law (GliderPoint.tank_mass_rate): a first-order approach to the command clamped into
+ * [0, tank_capacity], limited to +-pump_rate; the battery's (battery_rate) alike, limited to
+ * +-battery_speed. */
 
 /* The right-hand side's kinks. Each rate limit of the form clamp(u, -limit, +limit) is smooth
  * except where u crosses +-limit; its two switching functions u - limit and u + limit are smooth
