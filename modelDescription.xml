@@ -477,6 +477,9 @@
     <!-- 133 --> <ScalarVariable name="K_R_linear" valueReference="132" causality="parameter" variability="fixed" description="yaw damping linear in the yaw rate, independent of the speed: yaw moment -K_R_linear R (not in the paper: 0)">
       <Real unit="N.m.s/rad" min="0" start="0"/>
     </ScalarVariable>
+    <!-- 134 --> <ScalarVariable name="hull_length" valueReference="133" causality="parameter" variability="fixed" description="length of the hull along e1, centred on the CB, over which its buoyancy is spread at the surface: each section immersed by the smooth law at its own depth, so that a pitched hull in the waterline is righted by its emerged end (0: the buoyancy acts at the CB, the point law; under water the two are the same)">
+      <Real unit="m" min="0" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -179,9 +179,10 @@ class Stability:
 
 def linearization_depth(params=None):
     """Where a glide is linearized: z0, or deeper where that is not clear of the sea surface (the balances
-    hold for a hull under water; at the waterline its buoyancy changes with depth)."""
+    hold for a hull under water; at the waterline its buoyancy changes with depth): a hull height and half
+    the hull's length (hull_length, over which its buoyancy is spread at the surface) below it."""
     p = _parameters(params)
-    return max(p["z0"], p["surface_z"] + CLEARANCE * p["hull_height"])
+    return max(p["z0"], p["surface_z"] + CLEARANCE * p["hull_height"] + 0.5 * p.get("hull_length", 0.0))
 
 
 def linear_stability(glide, params=None, fmu=DEFAULT_FMU):

@@ -102,6 +102,7 @@ static void params_from_values(Model *m) {
     p->heading0 = v[VR_heading0];
     p->surface_z = v[VR_surface_z];
     p->hull_height = v[VR_hull_height];
+    p->hull_length = v[VR_hull_length];
     glider_derive(p);
 }
 

@@ -113,6 +113,76 @@ double glider_displaced_fraction(const GliderParams *p, double z) {
     return xi * xi * xi * (10.0 + xi * (-15.0 + 6.0 * xi));
 }
 
+/* The smooth law's potential deficit D(xi) = xi - 1/2 - int_0^xi f: D' = 1 - f, 0 under water. */
+static double deficit(double xi) {
+    if (xi >= 1.0) return 0.0;
+    if (xi <= 0.0) return xi - 0.5;
+    return xi - 0.5 - xi * xi * xi * xi * (2.5 + xi * (-3.0 + xi));
+}
+
+/* int_{t1}^{t2} t^j sum_k c[k] t^k dt */
+static double polynomial_integral(const double *c, int degree, int j, double t1, double t2) {
+    double sum = 0.0, p1 = t1, p2 = t2;
+    for (int m = 0; m < j; m++) {
+        p1 *= t1;
+        p2 *= t2;
+    }
+    for (int k = 0; k <= degree; k++) {  /* p1, p2 = t^(j + k + 1) */
+        sum += c[k] * (p2 - p1) / (double)(j + k + 1);
+        p1 *= t1;
+        p2 *= t2;
+    }
+    return sum;
+}
+
+/* The hull as a slender body of length L = hull_length along e1, centred on the CB: each section immersed by
+ * the smooth law at its own depth, z + s R[2][0] = z - s sin(theta) (its roll does not change a round
+ * section's immersion). Over the stretch [xi0 - a, xi0 + a] of xi that the sections span (a = |sin theta| L /
+ * 2 h) the law's pieces are polynomials, integrated exactly in t = xi - xi0 (their Taylor coefficients at xi0)
+ * and split at the kinks xi = 0 and 1: the mean fraction (1/2a) int f, the arm (1/L) int s f ds = sign L /
+ * (4 a^2) int t f dt and the mean deficit (1/2a) int D. With L = 0, a level hull, or a hull wholly under water
+ * (or out of it) they are the point law's at the CB, exactly. */
+void glider_immersion(const GliderParams *p, double z, double sin_theta, double *fraction, double *arm,
+                      double *deficit_mean) {
+    double xi = (z - p->surface_z) * p->inv_hull_height + 0.5;
+    double a = 0.5 * p->hull_length * fabs(sin_theta) * p->inv_hull_height;
+    *arm = 0.0;
+    if (!(a > 0.0) || xi - a >= 1.0 || xi + a <= 0.0) {
+        *fraction = glider_displaced_fraction(p, z);
+        *deficit_mean = deficit(xi);
+        return;
+    }
+    double x = xi, x2 = x * x;
+    /* the middle piece (0 < xi < 1): f = 10 xi^3 - 15 xi^4 + 6 xi^5 and D = xi - 1/2 - xi^4 (5/2 - 3 xi + xi^2) */
+    double f[6] = {x2 * x * (10.0 + x * (-15.0 + 6.0 * x)), 30.0 * x2 * (1.0 - 2.0 * x + x2),
+                   30.0 * x - 90.0 * x2 + 60.0 * x2 * x, 10.0 - 60.0 * x + 60.0 * x2, -15.0 + 30.0 * x, 6.0};
+    double d[7] = {x - 0.5 - x2 * x2 * (2.5 + x * (-3.0 + x)), 1.0 - f[0], -f[1] / 2.0, -f[2] / 3.0, -f[3] / 4.0,
+                   -f[4] / 5.0, -f[5] / 6.0};  /* the piece's own polynomial, also where xi0 lies beyond it */
+    double above[2] = {xi - 0.5, 1.0}, one = 1.0;  /* the pieces xi <= 0 (D = xi - 1/2, f = 0) and xi >= 1 (f = 1, D = 0) */
+    double integral_f = 0.0, integral_tf = 0.0, integral_d = 0.0;
+    double lo = -a, hi = a, kink0 = -xi, kink1 = 1.0 - xi;
+    if (lo < kink0) {  /* out of the water */
+        double t2 = fmin(hi, kink0);
+        integral_d += polynomial_integral(above, 1, 0, lo, t2);
+        lo = t2;
+    }
+    if (lo < hi && lo < kink1) {  /* in the surface layer */
+        double t2 = fmin(hi, kink1);
+        integral_f += polynomial_integral(f, 5, 0, lo, t2);
+        integral_tf += polynomial_integral(f, 5, 1, lo, t2);
+        integral_d += polynomial_integral(d, 6, 0, lo, t2);
+        lo = t2;
+    }
+    if (lo < hi) {  /* under water */
+        integral_f += polynomial_integral(&one, 0, 0, lo, hi);
+        integral_tf += polynomial_integral(&one, 0, 1, lo, hi);
+    }
+    *fraction = integral_f / (2.0 * a);
+    *deficit_mean = integral_d / (2.0 * a);
+    /* s = t / kappa with kappa = -sin(theta) / h: the arm's sign is kappa's */
+    *arm = (sin_theta > 0.0 ? -1.0 : 1.0) * p->hull_length * integral_tf / (4.0 * a * a);
+}
+
 /* Mass properties, eq. (3.1) and (3.3) in 3-D, and the rates of the tank and the battery. m_h and
  * the hull's CM and inertia include the battery at offset 0 and roll 0, at (battery_x, 0,
  * battery_z); the offset b and the roll gamma put it at (battery_x + b, battery_z sin gamma,
@@ -287,6 +357,9 @@ static void external_forces(const GliderParams *p, const GliderInputs *in, const
     fu += V * (-drag_coeff * U + p->K_alpha * a * W * lift_scale);
     fw += V * (-drag_coeff * W - p->K_alpha * a * U * lift_scale);
     mq += -(p->K_M * a + p->K_Q * o->Q) * V * V;
+    /* buoyancy spread along a hull at the surface: its first moment about the CB, (0, k3, -k2) rho v g arm */
+    double buoyancy_moment = o->buoyancy_arm != 0.0 ? o->density * p->v * p->g * o->buoyancy_arm : 0.0;
+    if (buoyancy_moment != 0.0) mq += buoyancy_moment * k3;
     /* damping linear in the rate (not in the paper): what holds a glider at rest, where V^2 vanishes */
     if (p->K_Q_linear != 0.0) mq -= p->K_Q_linear * o->Q;
     o->force[0] = fu;
@@ -318,6 +391,7 @@ static void external_forces(const GliderParams *p, const GliderInputs *in, const
     mr += (p->K_MY * beta - p->K_R * o->R + p->K_MY_delta * delta) * q;
     mp -= p->K_P_linear * o->P;
     mr -= p->K_R_linear * o->R;
+    if (buoyancy_moment != 0.0) mr -= buoyancy_moment * k2;
     /* A water frame that accelerates (a current that changes in time) adds the apparent gravity
      * -a_c to g: a force -(M - rho v f) a_c and a moment -(M r_CM) x a_c, in body axes. */
     if (in->current_north_rate != 0.0 || in->current_east_rate != 0.0 || in->current_down_rate != 0.0) {
@@ -344,7 +418,6 @@ static void external_forces(const GliderParams *p, const GliderInputs *in, const
 static void evaluate(const GliderParams *p, const double *s, const GliderInputs *in, const signed char *side,
                      GliderPoint *o) {
     mass_properties(p, s, in, side, o);
-    o->displaced_fraction = glider_displaced_fraction(p, s[STATE_Z]);
     o->density = p->rho + in->density_offset;
     velocities_from_momenta(p, s, o);
     double uw2 = o->U * o->U + o->W * o->W;
@@ -360,6 +433,7 @@ static void evaluate(const GliderParams *p, const double *s, const GliderInputs 
     o->alpha = o->U > 0.0 ? atan(o->W / o->U) : (uw2 > 0.0) ? atan2(o->W, o->U) : 0.0;
     o->side_slip = o->V == 0.0 ? 0.0 : atan2(o->V, o->speed_uw);  /* asin(V / speed) */
     sin_cos(s[STATE_THETA], &o->sin_theta, &o->cos_theta);
+    glider_immersion(p, s[STATE_Z], o->sin_theta, &o->displaced_fraction, &o->buoyancy_arm, &o->buoyancy_deficit);
     sin_cos_or_zero(s[STATE_PHI], &o->sin_phi, &o->cos_phi);
     sin_cos_or_zero(s[STATE_PSI], &o->sin_psi, &o->cos_psi);
     rotation(o);
@@ -494,11 +568,9 @@ void glider_invariants(const GliderParams *p, const double *s, const GliderPoint
        + m_b * (V * Z * gt - W * Y * gt - P * p->battery_z * p->battery_z * gt + Q * X * Y * gt + R * (X * Z * gt - Y * bt));
     /* inertial depth of the CM */
     double z_cm = z + r[2][0] * o->x_CB_CM + o->z_CB_CM * r[2][2] + r[2][1] * o->y_CB_CM;
-    /* Buoyancy's potential rho v g (z - h D(xi)), whose z-derivative is rho v g f(xi): D = 0 under water. */
-    double xi = (z - p->surface_z) * p->inv_hull_height + 0.5, D = 0.0;
-    if (xi <= 0.0) D = xi - 0.5;
-    else if (xi < 1.0) D = xi - 0.5 - xi * xi * xi * xi * (2.5 + xi * (-3.0 + xi));
-    out->mechanical_energy = T - o->M * p->g * z_cm + o->density * p->v * p->g * (z - p->hull_height * D);
+    /* Buoyancy's potential rho v g (z - h D), D the hull's mean deficit (the point law's D(xi) with hull_length
+     * 0), whose z-derivative is rho v g f and whose pitch derivative the buoyancy's moment: D = 0 under water. */
+    out->mechanical_energy = T - o->M * p->g * z_cm + o->density * p->v * p->g * (z - p->hull_height * o->buoyancy_deficit);
 }
 
 const char *glider_check_params(const GliderParams *p) {
@@ -510,7 +582,7 @@ const char *glider_check_params(const GliderParams *p) {
                           p->added_mass_U, p->added_mass_W, p->added_inertia_Q, p->added_mass_V, p->added_inertia_P,
                           p->added_inertia_R, p->battery_mass, p->battery_x, p->battery_z, p->battery_speed,
                           p->battery_time_constant, p->battery_roll_limit, p->battery_roll_speed,
-                          p->battery_roll_time_constant, p->rudder_limit, p->heading0, p->surface_z, p->hull_height};
+                          p->battery_roll_time_constant, p->rudder_limit, p->heading0, p->surface_z, p->hull_height, p->hull_length};
     for (unsigned i = 0; i < sizeof all / sizeof all[0]; i++)
         if (!isfinite(all[i])) return "every parameter must be a finite number";
     if (!(p->m_h > 0.0)) return "the hull mass m_h must be positive";
@@ -536,5 +608,6 @@ const char *glider_check_params(const GliderParams *p) {
     if (!(p->battery_roll_time_constant > 0.0)) return "battery_roll_time_constant must be positive";
     if (!(p->battery_roll_limit >= 0.0 && p->rudder_limit >= 0.0)) return "battery_roll_limit and rudder_limit must not be negative";
     if (!(p->hull_height > 0.0)) return "hull_height must be positive";
+    if (!(p->hull_length >= 0.0)) return "hull_length must not be negative";
     return 0;
 }

@@ -68,6 +68,7 @@ typedef struct {
     double rudder_limit;
     double heading0;                                    /* compass heading of the start frame's x axis */
     double surface_z, hull_height;                      /* sea surface (not in the paper) */
+    double hull_length;                                 /* 0: buoyancy at the CB; else spread along e1 at the surface */
     /* derived by glider_derive(), so that the right-hand side does not divide by constants */
     double tank_x_per_kg, inv_pump_time_constant, inv_battery_time_constant, inv_hull_height;
     double inv_battery_roll_time_constant;
@@ -105,6 +106,8 @@ typedef struct {
     double rudder;              /* the rudder angle flown: the command within +-rudder_limit */
     int in_plane;               /* level, on the start heading, no lateral motion, no rudder, still water */
     double displaced_fraction;  /* of the volume v under water: 1 away from the surface */
+    double buoyancy_arm;        /* (1/L) int s f ds over the hull's length: the buoyancy's first moment along e1, m */
+    double buoyancy_deficit;    /* the hull's mean D(xi), for the buoyancy's potential */
     double density;             /* of the water around the glider, rho + density_offset */
     double U, V, W, P, Q, R;    /* body velocities through the water and rates */
     double speed, alpha, side_slip;  /* speed through the water, atan(W/U), asin(V/speed) */
@@ -138,6 +141,9 @@ void glider_derivatives_on_branch(const GliderParams *p, const double *state, co
 
 /* Fraction of the volume under water with the CB at depth z (smooth law, see the README). */
 double glider_displaced_fraction(const GliderParams *p, double z);
+/* The hull at the surface: its immersed fraction, the first moment of its buoyancy along e1 (m) and the mean
+ * deficit of its potential, at the CB's depth z with sin(pitch) sin_theta. */
+void glider_immersion(const GliderParams *p, double z, double sin_theta, double *fraction, double *arm, double *deficit);
 
 void glider_evaluate(const GliderParams *p, const double *state, const GliderInputs *in, GliderPoint *out);
 
