@@ -34,6 +34,19 @@ KNOWN_FILES = {"results.csv", "summary.json", "sweep.csv", "trade_offs.png", "fi
                "angle_of_attack.png", "replay.csv", "rms.csv", "replay.png"}
 
 
+def make_folders(folder, made):
+    """Make the folder and the folders above it that do not exist, outermost first, each appended to made as
+    it is made (so that the caller can take back what it made if it fails later)."""
+    missing = []
+    for place in (folder, *folder.parents):
+        if place.exists():
+            break
+        missing.append(place)
+    for place in reversed(missing):
+        place.mkdir()
+        made.append(place)
+
+
 def folder_argument(text):
     """argparse type of --output-dir: a non-empty path (an empty one would mean the current folder)."""
     if not text.strip():
@@ -139,15 +152,8 @@ class OutputFolder:
             if not os.access(place, os.W_OK):
                 self._refuse("is read-only; choose a folder the harness may replace")
         parent = place.resolve().parent
-        missing = []
-        for folder in [parent, *parent.parents]:
-            if folder.exists():
-                break
-            missing.append(folder)
         try:
-            for folder in reversed(missing):
-                folder.mkdir()
-                self._made.append(folder)
+            make_folders(parent, self._made)
             remove_abandoned(parent)
             self.path = Path(tempfile.mkdtemp(prefix=f".{place.name}.partial-", dir=parent))
             _mark_owner(self.path)

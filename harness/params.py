@@ -14,6 +14,7 @@ import tempfile
 from pathlib import Path
 
 from .errors import OutputError, UsageError
+from .output import make_folders
 
 REPLAY_PARAMETERS = {
     "neutral_mass": "kg: water in the tank when the pump reports zero pumped volume",
@@ -112,15 +113,8 @@ class ParameterFile:
                 if not folder.is_dir():
                     self._refuse(f"{folder} is a file, not a folder")
                 break
-        missing = []
-        for folder in (parent, *parent.parents):
-            if folder.exists():
-                break
-            missing.append(folder)
         try:
-            for folder in reversed(missing):
-                folder.mkdir()
-                self._made.append(folder)
+            make_folders(parent, self._made)
             handle, probe = tempfile.mkstemp(prefix=f".{self.target.name}.partial-", dir=parent)
             os.close(handle)
             os.unlink(probe)

@@ -1,23 +1,16 @@
 """The harness end to end through its command line, and each check failing when it should."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import REPO
+from conftest import REPO, harness
 from harness import results as results_io
 from harness.cli import GOLDEN
 
 PLOTS = ["fig2a_ballast_mass.png", "fig2b_sawtooth.png", "fig3a_x.png", "fig3b_z.png", "fig4_pitch.png",
          "speed.png", "angle_of_attack.png"]
-
-
-def harness(*args):
-    return subprocess.run([sys.executable, "-m", "harness", *map(str, args)], cwd=REPO, capture_output=True,
-                          text=True, timeout=300)
 
 
 def write_schedule(path, rows):

@@ -16,26 +16,11 @@ import time
 import numpy as np
 import pytest
 
-from conftest import REPO
+from conftest import REPO, harness, one_line_error
 from harness import checks, cli, fly, results as results_io, sweep
 from harness.output import MARKER, PARTIAL_MARKER
 from harness.trim import steady_glide, trim
 from harness.validate import number, parse_number
-
-
-def harness(*args, timeout=300, env=None, **kwargs):
-    return subprocess.run([sys.executable, "-m", "harness", *map(str, args)], cwd=REPO, capture_output=True,
-                          text=True, timeout=timeout, env=env, **kwargs)
-
-
-def one_line_error(run, status, *words):
-    """Exit status as given, exactly one line on stderr containing the words, and no traceback."""
-    assert run.returncode == status, (run.stdout, run.stderr)
-    lines = [line for line in run.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, run.stderr
-    for word in words:
-        assert word in lines[0], lines[0]
-    assert "Traceback" not in run.stderr + run.stdout
 
 
 def constant(mass):

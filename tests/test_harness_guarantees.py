@@ -11,27 +11,12 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import REPO
+from conftest import REPO, harness, one_line_error
 from harness import cli, fly, results as results_io, sweep
 from harness.errors import FlightError, WorkLimitError
 from harness.schedules import CsvSchedule, PaperSchedule
 
 CONTROLLER = REPO / "build" / "BallastController.fmu"
-
-
-def harness(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "harness", *map(str, args)], cwd=REPO, capture_output=True,
-                          text=True, timeout=timeout)
-
-
-def one_line_error(run, status, *words):
-    """Exit status as given, exactly one line on stderr containing the words, and no traceback."""
-    assert run.returncode == status, (run.stdout, run.stderr)
-    lines = [line for line in run.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, run.stderr
-    for word in words:
-        assert word in lines[0], lines[0]
-    assert "Traceback" not in run.stderr + run.stdout
 
 
 def write_schedule(path, rows):
