@@ -283,3 +283,20 @@ def test_guidance_options_without_their_route_or_mode_are_refused(tmp_path, args
     run = run_cli(*args, *extra, "--output-dir", tmp_path / "out")
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and said in run.stderr, run.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_the_readmes_mission_flies_as_the_readme_says(fmu, tmp_path):
+    """The README's mission command, as written there: all four waypoints of docs/transect.csv reached, in
+    the time the README gives."""
+    import json
+    import shlex
+
+    from conftest import harness
+    line = next(line for line in (REPO / "README.md").read_text().splitlines()
+                if line.startswith("python3 -m harness mission "))
+    run = harness(*shlex.split(line)[3:], "--output-dir", tmp_path / "out", "--no-progress")
+    assert run.returncode == 0, run.stderr
+    assert "4 of 4 waypoints reached" in run.stdout
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["duration"] == pytest.approx(14751.0, abs=1.0)
+    assert "14 751 s" in (REPO / "README.md").read_text()
