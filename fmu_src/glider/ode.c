@@ -194,13 +194,24 @@ static void forward_jacobian(OdeSolver *s, int n, OdeRhs f, void *ctx, double t,
     s->w_h = 0.0;
     /* the active columns (f depends on that unknown) and the passive ones, for factor_w */
     int n_active = 0, n_passive = 0;
+    signed char self_only[ODE_DIM];
+    int n_self_only = 0;
     for (int j = 0; j < n; j++) {
-        int zero = 1;
-        for (int i = 0; i < n; i++)
+        int zero = 1, own = 1;
+        for (int i = 0; i < n; i++) {
             if (s->jacobian[i][j] != 0.0) zero = 0;
+            if (i != j && s->jacobian[j][i] != 0.0) own = 0;
+        }
         if (zero) s->w_passive[n_passive++] = (signed char)j;
+        else if (own) self_only[n_self_only++] = (signed char)j;
         else s->w_active[n_active++] = (signed char)j;
     }
+    /* The active unknowns whose rate depends on themselves alone (the tank's and the battery's servo
+     * laws) last: no pivot row is then ever subtracted from theirs, so each is solved exactly as its own
+     * row says. Among the others a pivot could fill such a row in, and the round-off of that fill left
+     * a battery at rest at an offset of 1e-26 m, which its law then decays into subnormal numbers,
+     * each operation on them a hundred times dearer. (In the plane they are last already.) */
+    for (int k = 0; k < n_self_only; k++) s->w_active[n_active++] = self_only[k];
     s->w_n_active = n_active;
 }
 
