@@ -68,7 +68,9 @@ def test_c_drivers_manoeuvring_hour_is_the_3d_flight_fmpy_flies(c_driver):
     """bench/c_driver.c --manoeuvre on: on the paper schedule, the rudder at +10 deg on the dives and
     -10 deg on the climbs, the battery rolled to +0.2 and -0.2 rad, both ramping with the ballast, a
     0.2 m/s current across the start heading; the same through fmpy. It turns both ways, rolls, and
-    drifts across its heading."""
+    drifts across its heading. Its battery, commanded to rest at offset 0, stays there exactly: the round-off
+    of the Rosenbrock method's factors once left it at 1e-26 m, which its law decayed into subnormal numbers
+    that made every evaluation three times slower in wall time (bench/run.py)."""
     import math
     from three_d import flight
     run = subprocess.run([str(c_driver), str(REPO / "build/fmu/binaries/linux64/Glider.so"), "--stop-time", "3600",
@@ -76,7 +78,8 @@ def test_c_drivers_manoeuvring_hour_is_the_3d_flight_fmpy_flies(c_driver):
     c = json.loads(run.stdout)
     paper = PaperSchedule()
     rudder, roll = PaperSchedule(heavy=0.17453292519943295, light=-0.17453292519943295), PaperSchedule(heavy=0.2, light=-0.2)
-    names = ("x", "z", "theta", "speed", "integrator_steps", "rhs_evaluations", "stiff_steps", "yaw", "roll", "y")
+    names = ("x", "z", "theta", "speed", "integrator_steps", "rhs_evaluations", "stiff_steps", "yaw", "roll", "y",
+             "battery_offset")
     ours = flight(REPO / "build" / "Glider.fmu", 3600, 1.0, dict(battery_mass=9.0, battery_z=0.05),
                   dict(ballast_mass=lambda t: (paper(t), paper.rate(t)), rudder_angle=lambda t: (rudder(t), rudder.rate(t)),
                        battery_roll=lambda t: (roll(t), roll.rate(t)), current_east=0.2), names)
@@ -85,3 +88,4 @@ def test_c_drivers_manoeuvring_hour_is_the_3d_flight_fmpy_flies(c_driver):
     yaw = ours["yaw"]
     assert yaw.max() - yaw.min() > 1.0 and np.ptp(ours["roll"]) > 0.05, (np.ptp(yaw), np.ptp(ours["roll"]))
     assert ours["y"][-1] > 100.0  # carried across its start heading
+    assert np.all(ours["battery_offset"] == 0.0)
