@@ -68,9 +68,10 @@ def _stats(values):
                 min=float(np.min(values)), max=float(np.max(values)))
 
 
-def summarize_glides(results, params=None, fmu=DEFAULT_FMU, progress=False):
+def summarize_glides(results, params=None, fmu=DEFAULT_FMU, progress=False, scheduled=()):
     """One dict per dive and climb; `checked` glides are long enough to be judged. results: the flight on
-    the summary grid. progress: a bar over the glides."""
+    the summary grid. progress: a bar over the glides. scheduled: the steering inputs (rudder_angle,
+    battery_roll) a schedule drives (compare_with_trim)."""
     p = parameter_defaults()
     p.update(params or {})
     t, x, z = results["time"], results["x"], results["z"]
@@ -91,13 +92,15 @@ def summarize_glides(results, params=None, fmu=DEFAULT_FMU, progress=False):
                 speed=_stats(results["speed"][steady]),
                 **{name: _angle_stats(results[name][steady]) for name in ANGLES})
         summary.append(entry)
-    return compare_with_trim(summary, params, fmu)
+    return compare_with_trim(summary, params, fmu, scheduled)
 
 
-def compare_with_trim(summary, params=None, fmu=DEFAULT_FMU):
-    """Add to every glide with a steady part the trim at its ballast mass (harness.trim.steady_glide: the glide
-    the glider settles into) and the differences; a glide without a trim gets the reason."""
-    from .trim import steady_glide
+def compare_with_trim(summary, params=None, fmu=DEFAULT_FMU, scheduled=()):
+    """Add to every glide with a steady part the trim at its ballast mass (harness.trim.steady_state: the glide
+    the glider settles into, or the steady spiral at the rudder and battery roll held among params) and the
+    differences; a glide without a trim gets the reason. With steering inputs `scheduled` (they may change
+    within a steady part) no steady motion is claimed."""
+    from .trim import steady_state
     p = parameter_defaults()
     p.update(params or {})
     for entry in summary:
@@ -106,9 +109,12 @@ def compare_with_trim(summary, params=None, fmu=DEFAULT_FMU):
         if "steady" not in entry:
             continue
         steady = entry["steady"]
+        if scheduled:
+            entry["trim"] = dict(error=f"{' and '.join(scheduled)} scheduled: no steady motion to compare")
+            continue
         mass = min(round(steady["ballast_mass"], TRIM_MASS_DECIMALS), p["tank_capacity"])
         try:
-            trim = steady_glide(mass, params, fmu)
+            trim = steady_state(mass, params, fmu)
         except HarnessError as error:
             entry["trim"] = dict(error=str(error))
             continue

@@ -40,7 +40,7 @@ from .fmu import BUILDS, REPO, choose_fmu, fmi_version, glider_model_description
 from .output import OutputFolder, folder_argument, write_error
 from .schedules import CsvSchedule, DepthSchedule, PaperSchedule
 from .validate import (MAX_MISSIONS, MAX_STEPS, MAX_STEPS_ENV, check_command, check_parameter, check_parameters,
-                       check_with_fmu, check_work, number, parse_number)
+                       check_steering, check_with_fmu, check_work, number, parse_number, steering_limits)
 from .vehicles import add_vehicle_option
 
 GOLDEN = REPO / "tests" / "data" / "golden_paper.csv"
@@ -157,10 +157,63 @@ def parse_params(texts, md=None, args=None, fmu=None):
             raise UsageError(f"--param {name} is given twice")
         given.add(name)
         params[name] = value
+    if args is not None:
+        params.update(steering_params(args, given, params, md))
     if fmu is not None:
         options = [o for o, used in (("--params", getattr(args, "params", None)), ("--param", texts)) if used]
         check_with_fmu(params, fmu, " and ".join(options) or "--param")
     return params
+
+
+# The options that hold inputs of the third dimension: (option's attribute, the FMU inputs it sets, how).
+STEERING_OPTIONS = (("rudder", ("rudder_angle",), math.radians), ("battery_roll", ("battery_roll",), math.radians),
+                    ("current", ("current_north", "current_east", "current_down"), None))
+
+
+def steering_params(args, given, params, md=None):
+    """The inputs held by --rudder DEG, --battery-roll DEG (in rad) and --current N,E[,D] (m/s), over the
+    --params file's as --param's are (an input set by --param too is refused); every held rudder and battery
+    roll within its limit (validate.check_steering: beyond it the FMU would clamp it)."""
+    held = {}
+    for option, names, convert in STEERING_OPTIONS:
+        value = getattr(args, option, None)
+        if value is None:
+            continue
+        values = (convert(value),) if convert else value
+        for name, v in zip(names, values):
+            if name in given:
+                raise UsageError(f"{_option(option)} and --param {name} both set {name}: give one")
+            held[name] = check_parameter(name, v + 0.0, md, option=_option(option))
+    limits = steering_limits({**params, **held}, md)
+    for name in limits:
+        if name in held:
+            option = next(o for o, names, _ in STEERING_OPTIONS if name in names)
+            check_steering(name, held[name], limits, said=f"{_option(option)} {number(getattr(args, option))} deg")
+        elif name in params:
+            check_steering(name, params[name], limits, " (held by --param or --params)")
+    return held
+
+
+def current_vector(text):
+    """--current N,E[,D]: the water's velocity north, east (and down), m/s."""
+    parts = text.split(",")
+    try:
+        values = [parse_number(part) for part in parts]
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected N,E or N,E,D in m/s: {error}") from None
+    if len(values) not in (2, 3):
+        raise argparse.ArgumentTypeError(f"expected N,E or N,E,D in m/s (two or three numbers), got {text!r}")
+    return tuple(v + 0.0 for v in values)
+
+
+def add_steering_options(p, what="held over the flight"):
+    """--rudder DEG and --battery-roll DEG (fly, trim)."""
+    p.add_argument("--rudder", type=finite_float, metavar="DEG",
+                   help=f"rudder angle {what}, degrees, positive turns to starboard (within +-rudder_limit: "
+                        f"25.78 deg by default; the FMU would clamp it)")
+    p.add_argument("--battery-roll", type=finite_float, metavar="DEG",
+                   help=f"battery roll {what}, degrees, positive rolls starboard down (within "
+                        f"+-battery_roll_limit: 29.79 deg by default)")
 
 
 def add_flight_options(p):
@@ -260,9 +313,13 @@ def mission(args):
         whence = f"the depth mission's cap of {number(DEPTH_STOP_CAP)} s (--stop-time's default)"
     else:
         try:
-            schedule = CsvSchedule(o["schedule_csv"], capacity=capacity)
+            schedule = CsvSchedule(o["schedule_csv"], capacity=capacity, limits=steering_limits(params, md))
         except ValueError as error:
             raise UsageError(str(error)) from None
+        both = [name for name in schedule.inputs if name in params]
+        if both:
+            raise UsageError(f"{both[0]} is both held (--rudder, --battery-roll, --param or --params) and scheduled "
+                             f"by {o['schedule_csv']}'s column: give one")
         factory = lambda: schedule  # noqa: E731
         stop_time = float(schedule.times[-1])
         whence = f"{o['schedule_csv']}'s last row, at {number(stop_time)} s (--stop-time's default)"
@@ -295,7 +352,7 @@ def run_flight(flight, factory, how):
     summary_every = None if flight["step"] == every else every
     flown = fly(schedule, flight["stop_time"], flight["step"], flight["params"], how["fmu"], stop_when=stop_when,
                 progress=how["progress"], max_steps=how["max_steps"], summary_every=summary_every,
-                on_warning=lambda text: warn(f"the FMU: {text}"))
+                on_warning=lambda text: warn(f"the FMU: {text}"), commands=getattr(schedule, "inputs", None))
     data, summary_grid = flown if summary_every else (flown, flown)
     deepest = int(summary_grid["z"].argmax())
     if summary_grid["z"][deepest] > DEEPEST_OCEAN:
@@ -323,7 +380,13 @@ def summarize(flight, flown, fmu, progress=False):
     """The summary of a flight (on the summary grid): its totals and every glide against trim."""
     from . import analysis
     return dict(flight=flight, totals=analysis.mission_totals(flown),
-                glides=analysis.summarize_glides(flown, flight["params"], fmu, progress))
+                glides=analysis.summarize_glides(flown, flight["params"], fmu, progress, scheduled_steering(flight)))
+
+
+def scheduled_steering(flight):
+    """The steering inputs (rudder_angle, battery_roll) the flight's schedule drives: its summary claims no
+    steady motion then (they may change within a steady part)."""
+    return tuple((flight.get("schedule") or {}).get("inputs", ()))
 
 
 def golden_for(flight):
@@ -395,6 +458,18 @@ def flight_label(flight):
     return f"{flight['scenario']} schedule; {changed or 'Table 1 parameters'}"
 
 
+def print_track(data, out=None):
+    """Where a flight that left the vertical plane went, seen from above (nothing for one that stayed in it)."""
+    from .plots import left_the_plane
+    if not left_the_plane(data):
+        return
+    end = data[-1]
+    turned = math.degrees(end["yaw"] - data[0]["yaw"])
+    print(f"left the plane: ended {end['north']:.1f} m north and {end['east']:.1f} m east of the start, heading "
+          f"{math.degrees(end['heading']):.1f} deg, turned {turned:+.1f} deg, roll {math.degrees(end['roll']):+.2f} "
+          f"deg at the end", file=out or sys.stdout)
+
+
 def cmd_fly(args):
     flight, factory, how = mission(args)
     data, flown = run_flight(flight, factory, how)
@@ -402,6 +477,7 @@ def cmd_fly(args):
     summary = summarize(flight, flown, how["fmu"], progress)
     plots = write_flight(args.output, flight, data, summary, args.output_target, progress)
     print_summary(summary)
+    print_track(data)
     print(f"wrote {args.output_target}/results.csv, summary.json and {len(plots)} plots")
     return 0
 
@@ -449,8 +525,11 @@ def read_results_folder(folder, fmu):
         raise UsageError(f"{folder}: results.csv spans {t[-1] - t[0]:g} s every {spacing:g} s, summary.json's flight "
                          f"{totals['duration']:g} s every {step:g} s: they are not one flight (write them again "
                          f"with 'fly')")
+    scheduled = scheduled_steering(flight) if isinstance(flight.get("schedule"), dict) else ()
+    if not (isinstance(scheduled, tuple) and set(scheduled) <= set(CsvSchedule.STEERING)):
+        raise UsageError(f"{path}: the flight's scheduled inputs are not what fly writes")
     return flight, data, dict(flight=flight, totals=totals,
-                              glides=analysis.compare_with_trim(glides, flight["params"], fmu))
+                              glides=analysis.compare_with_trim(glides, flight["params"], fmu, scheduled))
 
 
 def cmd_check(args):
@@ -496,10 +575,14 @@ def _describe_kind(glide):
 
 def cmd_trim(args):
     from .analysis import wrap_angle
-    from .trim import trim
+    from .trim import STEERING, plane_params, trim
     fmu = fmu_of(args)
     md = glider_model_description(str(fmu), fmu.stat().st_mtime_ns)
     params = parse_params(args.param, md, args, fmu)
+    rudder, roll = (params.get(name, 0.0) for name in STEERING)
+    if rudder != 0.0 or roll != 0.0:
+        return report_spiral(args.ballast_mass, rudder, roll, plane_params(params), fmu)
+    params = plane_params(params)  # the rudder amidships, the battery unrolled: the glide in the plane, exactly
     found = trim(args.ballast_mass, params, fmu)
     glide = found.glide or found.roots[0][0]  # the glide it settles into, else the gentlest root
     stability = found.stability(glide)
@@ -524,6 +607,38 @@ def cmd_trim(args):
         print(f"  {'stable' if s.stable else 'UNSTABLE'} {_describe_kind(g)}: speed {g.speed:.6f} m/s, angle of "
               f"attack {math.degrees(g.alpha):+.3f} deg, pitch {math.degrees(wrap_angle(g.theta)):+.3f} deg; "
               f"eigenvalues {s.describe()}")
+    return 0
+
+
+def report_spiral(ballast_mass, rudder, roll, params, fmu):
+    """trim --rudder / --battery-roll: the steady spiral (harness.spiral, apart from the C code) and its stability
+    (the FMU linearized about it)."""
+    from .spiral import steady_spiral
+    from .trim import linearization_depth, spiral_stability
+    spiral = steady_spiral(ballast_mass, rudder, roll, params)
+    stability = spiral_stability(spiral, params, fmu)
+    p = {**parameter_defaults(), **params}
+    way = "to starboard" if spiral.turn_rate > 0 else "to port" if spiral.turn_rate < 0 else "no turn"
+    print(f"{'stable' if stability.stable else 'UNSTABLE'} steady spiral ({spiral.kind}, turning {way}) at "
+          f"ballast_mass = {number(ballast_mass)} kg, rudder {_degrees(rudder)}, battery roll {_degrees(roll)}:")
+    print(f"  speed             {spiral.speed:.6f} m/s (through the water)")
+    print(f"  angle of attack   {_degrees(spiral.alpha)}")
+    print(f"  side-slip         {_degrees(spiral.side_slip)}")
+    print(f"  roll              {_degrees(spiral.roll)} (starboard down positive)")
+    print(f"  pitch             {_degrees(spiral.pitch)}")
+    print(f"  glide-path angle  {_degrees(spiral.glide_path_angle)}")
+    period = f", a full turn in {2 * math.pi / abs(spiral.turn_rate):.1f} s" if spiral.turn_rate else ""
+    print(f"  turn rate         {spiral.turn_rate:+.6g} rad/s ({math.degrees(spiral.turn_rate):+.4f} deg/s{period})")
+    radius = f"{spiral.turn_radius:.3f} m" if math.isfinite(spiral.turn_radius) else "infinite (no turn)"
+    print(f"  turn radius       {radius} (the CB's horizontal circle through the water)")
+    print(f"  horizontal speed  {spiral.horizontal_speed:.6f} m/s")
+    print(f"  descent rate      {spiral.descent_rate:+.6f} m/s (positive down)")
+    print(f"  eigenvalues       {stability.describe()}")
+    print(f"  linearized at     z = {number(linearization_depth(params))} m, under water (the sea surface is at "
+          f"surface_z = {p['surface_z']:g} m), about the turn: roll, pitch, the six momenta, the battery's offset "
+          f"and roll")
+    if not stability.stable:
+        print("  the glider does not settle into this spiral: a small disturbance grows")
     return 0
 
 
@@ -603,6 +718,11 @@ def cmd_sweep(args):
 
 def fly_arguments(p):
     add_flight_options(p)
+    g = p.add_argument_group("three dimensions")
+    add_steering_options(g)
+    g.add_argument("--current", type=current_vector, metavar="N,E[,D]",
+                   help="the water's velocity north, east (and down), m/s, uniform and held (the glider flies "
+                        "through the water; its track over ground drifts)")
 
 
 def check_arguments(p):
@@ -621,6 +741,7 @@ def trim_arguments(p):
     p.add_argument("--params", type=Path, metavar="FILE", help="parameters from a JSON file (name -> value, as "
                                                               "calibrate writes it); --param overrides")
     add_vehicle_option(p)
+    add_steering_options(p, "held")
     add_fmu_options(p, "the FMU whose linearized motion gives the stability")
 
 

@@ -1,5 +1,7 @@
-"""The figures of Section 4 of the paper, plus speed and angle of attack."""
+"""The figures of Section 4 of the paper, plus speed and angle of attack; for a flight that leaves the vertical
+plane, its track seen from above and its roll and heading."""
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -11,7 +13,8 @@ import numpy as np  # noqa: E402
 from .analysis import wrap_angle  # noqa: E402
 from .progress import bar  # noqa: E402
 
-PLOTS = 7  # the figures make_plots writes
+PLOTS = 7  # the figures make_plots writes for a flight in the vertical plane
+PLOTS_3D = 2  # and the more for one that leaves it: the track from above, roll and heading
 # Points per curve: a figure 880 pixels wide (its axes about 700) shows no more than a low and a high per
 # pixel column. A longer curve keeps, of each of MAX_POINTS / 2 runs of samples, the lowest and the highest
 # (in order): its envelope and every extreme, in a fraction of the memory and time (the plots of a
@@ -35,7 +38,7 @@ def thin(x, y):
 
 def _figure(title):
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
-    ax.set_title(title)
+    ax.set_title("\n".join(textwrap.wrap(title, 95)))  # a long list of changed parameters wraps, not cut off
     ax.grid(True, alpha=0.3)
     return fig, ax
 
@@ -59,11 +62,64 @@ def _legend(fig, ax):
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
 
 
+def left_the_plane(results):
+    """Whether the flight left its vertical plane: moved off the start frame's x axis (a turn, a cross current)
+    or rolled. In the plane the FMU's lateral outputs are exactly 0."""
+    names = results.dtype.names
+    return any(name in names and np.any(results[name] != 0) for name in ("y", "roll"))
+
+
 def make_plots(results, out_dir, label="", progress=False):
     """Write the PNGs into out_dir; returns their paths. label names the flight (scenario, changed parameters).
     progress: a bar over the plots."""
-    with bar(PLOTS, "plots", "plot", progress) as counter:
-        return _make_plots(results, Path(out_dir), label, counter)
+    three_d = left_the_plane(results)
+    with bar(PLOTS + PLOTS_3D * three_d, "plots", "plot", progress) as counter:
+        paths = _make_plots(results, Path(out_dir), label, counter)
+        if three_d:
+            paths += _track_plots(results, Path(out_dir), label, counter)
+        return paths
+
+
+def _every(n):
+    """Indices of a long parametric curve (the track) a plot needs: every sample up to MAX_POINTS, else evenly
+    spaced ones and the last (a track is smooth on the scale of a pixel: no extreme to keep)."""
+    if n <= MAX_POINTS:
+        return np.arange(n)
+    return np.unique(np.concatenate([np.linspace(0, n - 1, MAX_POINTS).astype(int), [n - 1]]))
+
+
+def _broken_at_wraps(t, heading):
+    """The compass heading (deg) with a gap where it wraps through north, not a line across the plot."""
+    wraps = np.flatnonzero(np.abs(np.diff(heading)) > 180) + 1
+    return np.insert(np.asarray(t, dtype=float), wraps, np.nan), np.insert(np.asarray(heading, dtype=float), wraps, np.nan)
+
+
+def _track_plots(results, out, label, counter):
+    t = results["time"]
+    suffix = f" ({label})" if label else ""
+    paths = []
+    keep = _every(len(t))
+    fig, ax = _figure("Track seen from above, over ground" + suffix)
+    ax.plot(results["east"][keep], results["north"][keep], label="track of the CB")
+    ax.plot(results["east"][0], results["north"][0], "o", color="tab:green", label=f"start, {t[0]:g} s")
+    ax.plot(results["east"][-1], results["north"][-1], "s", color="tab:red", label=f"end, {t[-1]:g} s")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set(xlabel="east [m]", ylabel="north [m]")
+    _legend(fig, ax)
+    paths.append(_save_figure(fig, out / "track.png"))
+    counter.update()
+
+    fig, ax = _figure("Roll and heading" + suffix)
+    ax.plot(*thin(t, np.degrees(results["roll"])), label="roll φ (starboard down)")
+    ax.set(xlabel="time t [s]", ylabel="roll [deg]")
+    right = ax.twinx()
+    right.plot(*_broken_at_wraps(*thin(t, np.degrees(results["heading"]))), color="tab:orange", label="heading (compass)")
+    right.set(ylabel="heading [deg]", ylim=(0, 360))
+    lines = ax.get_lines() + right.get_lines()
+    ax.legend(lines, [line.get_label() for line in lines], loc="upper left", bbox_to_anchor=(1.1, 1.0), borderaxespad=0)
+    paths.append(_save_figure(fig, out / "roll_heading.png"))
+    counter.update()
+    return paths
 
 
 def _make_plots(results, out, label, counter):

@@ -138,52 +138,24 @@ class DepthSchedule:
                     cycles=self.cycles, heavy=self.heavy, light=self.light)
 
 
-class CsvSchedule:
-    """A user's schedule: rows of (time, ballast_mass), linear in between, held after the last row.
+class PiecewiseLinear:
+    """One input linear between (time, value) rows, held before the first and after the last; two rows at
+    one time make a step. Flown exactly (its corners communication points, its slopes the input's rate)."""
 
-    Two rows with the same time make a step.
-    """
-
-    def __init__(self, path, capacity=None):
-        self.path = str(path)
-        try:  # utf-8-sig: a spreadsheet's byte-order mark is not part of the header
-            with open(path, newline="", encoding="utf-8-sig") as f:
-                rows = [row for row in csv.reader(f) if row and not row[0].lstrip().startswith("#")]
-        except OSError as error:
-            raise ValueError(f"cannot read the schedule {path}: {error.strerror}") from None
-        except (UnicodeDecodeError, csv.Error) as error:
-            raise ValueError(f"{path} is not a CSV text file (UTF-8) with the header 'time,ballast_mass': {error}") from None
-        if not rows or [c.strip() for c in rows[0]] != ["time", "ballast_mass"]:
-            raise ValueError(f"{path}: the first line must be the header 'time,ballast_mass'")
-        times, masses = [], []
-        for number, row in enumerate(rows[1:], start=2):
-            if len(row) != 2:
-                raise ValueError(f"{path}, row {number}: expected 2 columns, got {len(row)}")
-            try:
-                t, m = parse_number(row[0]), parse_number(row[1])
-            except ValueError as error:
-                raise ValueError(f"{path}, row {number}: time and ballast_mass must be finite numbers in plain "
-                                 f"decimal form ({error})") from None
-            if m < 0 or (capacity is not None and m > capacity):
-                raise ValueError(f"{path}, row {number}: ballast_mass {m} kg is outside [0, {capacity}] kg")
-            if times and t < times[-1]:
-                raise ValueError(f"{path}, row {number}: time {t} goes backwards")
-            times.append(t)
-            masses.append(m)
-        if not times:
-            raise ValueError(f"{path}: no rows after the header")
-        self.times = np.array(times)
-        self.masses = np.array(masses)
+    def __init__(self, times, values, label):
+        self.times = np.asarray(times, dtype=float)
+        self.values = np.asarray(values, dtype=float)
+        self.label = label  # names the schedule in messages
 
     def __call__(self, t, outputs=None):
         # times[i-1] <= t < times[i]; at a repeated time this takes the later row.
         i = int(np.searchsorted(self.times, t, side="right"))
         if i == 0:
-            return float(self.masses[0])
+            return float(self.values[0])
         if i == len(self.times):
-            return float(self.masses[-1])
+            return float(self.values[-1])
         t0, t1 = self.times[i - 1], self.times[i]
-        m0, m1 = self.masses[i - 1], self.masses[i]
+        m0, m1 = self.values[i - 1], self.values[i]
         return float(m0 + (m1 - m0) * (t - t0) / (t1 - t0))
 
     def rate(self, t):
@@ -191,12 +163,12 @@ class CsvSchedule:
         i = int(np.searchsorted(self.times, t, side="right"))
         if i == 0 or i == len(self.times):
             return 0.0
-        return float((self.masses[i] - self.masses[i - 1]) / (self.times[i] - self.times[i - 1]))
+        return float((self.values[i] - self.values[i - 1]) / (self.times[i] - self.times[i - 1]))
 
     def breakpoints(self, start, stop, limit=math.inf):
         """The row times in [start, stop] where the command or its slope changes (rows on a straight
         line between their neighbours are no corner)."""
-        t, m = self.times, self.masses
+        t, m = self.times, self.values
         keep = np.zeros(len(t), dtype=bool)
         keep[[0, -1]] = True
         if len(t) > 2:
@@ -207,8 +179,66 @@ class CsvSchedule:
             keep[1:-1] = steps | ~(np.abs(m[1:-1] - on_line) <= 1e-12 * max(1.0, float(np.max(np.abs(m)))))
         times = np.unique(t[keep & (t >= start) & (t <= stop)])
         if len(times) > limit:
-            raise WorkLimitError(f"the schedule {self.path} has {len(times):,} corners, more than the limit of {limit:,}")
+            raise WorkLimitError(f"the schedule {self.label} has {len(times):,} corners, more than the limit of {limit:,}")
         return times.tolist()
 
+
+class CsvSchedule(PiecewiseLinear):
+    """A user's schedule: rows of (time, ballast_mass), linear in between, held after the last row; two rows
+    with the same time make a step. Optional further columns steer: rudder_angle and battery_roll (rad, the
+    FMU's inputs in its units, as results.csv writes them), each flown the same way (`inputs`: {name:
+    PiecewiseLinear}). limits: {column: largest magnitude} (the FMU's rudder_limit and battery_roll_limit),
+    beyond which the FMU would clamp the command and fly something else: such a row is refused.
+    """
+    STEERING = ("rudder_angle", "battery_roll")
+
+    def __init__(self, path, capacity=None, limits=None):
+        self.path = str(path)
+        try:  # utf-8-sig: a spreadsheet's byte-order mark is not part of the header
+            with open(path, newline="", encoding="utf-8-sig") as f:
+                rows = [row for row in csv.reader(f) if row and not row[0].lstrip().startswith("#")]
+        except OSError as error:
+            raise ValueError(f"cannot read the schedule {path}: {error.strerror}") from None
+        except (UnicodeDecodeError, csv.Error) as error:
+            raise ValueError(f"{path} is not a CSV text file (UTF-8) with the header 'time,ballast_mass': {error}") from None
+        header = [c.strip() for c in rows[0]] if rows else []
+        steering = header[2:]
+        if (header[:2] != ["time", "ballast_mass"] or any(c not in self.STEERING for c in steering)
+                or len(set(steering)) != len(steering)):
+            raise ValueError(f"{path}: the first line must be the header 'time,ballast_mass', optionally followed by "
+                             f"{' and '.join(self.STEERING)} (rad), each once")
+        limits = limits or {}
+        columns = [[] for _ in header]
+        for number, row in enumerate(rows[1:], start=2):
+            if len(row) != len(header):
+                raise ValueError(f"{path}, row {number}: expected {len(header)} columns, got {len(row)}")
+            try:
+                values = [parse_number(cell) for cell in row]
+            except ValueError as error:
+                raise ValueError(f"{path}, row {number}: {', '.join(header)} must be finite numbers in plain "
+                                 f"decimal form ({error})") from None
+            t, m = values[0], values[1]
+            if m < 0 or (capacity is not None and m > capacity):
+                raise ValueError(f"{path}, row {number}: ballast_mass {m} kg is outside [0, {capacity}] kg")
+            for name, value in zip(steering, values[2:]):
+                limit = limits.get(name, math.inf)
+                if not abs(value) <= limit:
+                    raise ValueError(f"{path}, row {number}: {name} {value} rad is beyond +-{limit} rad (the FMU's "
+                                     f"{name.replace('_angle', '')}_limit, where it would clamp the command and fly "
+                                     f"something else)")
+            if columns[0] and t < columns[0][-1]:
+                raise ValueError(f"{path}, row {number}: time {t} goes backwards")
+            for column, value in zip(columns, values):
+                column.append(value)
+        if not columns[0]:
+            raise ValueError(f"{path}: no rows after the header")
+        super().__init__(columns[0], columns[1], self.path)
+        self.masses = self.values
+        self.inputs = {name: PiecewiseLinear(columns[0], column, f"{self.path} ({name})")
+                       for name, column in zip(steering, columns[2:])}
+
     def describe(self):
-        return dict(kind="csv", path=self.path, rows=len(self.times))
+        described = dict(kind="csv", path=self.path, rows=len(self.times))
+        if self.inputs:
+            described["inputs"] = sorted(self.inputs)
+        return described

@@ -14,13 +14,13 @@ from pathlib import Path
 from .engine import FMUWarning, Schedule, communication_points, fly as fly_fmu  # noqa: F401 (FMUWarning: the API)
 from .errors import FlightError, UsageError
 from .fmu import DEFAULT_FMU, glider_model_description, require_fmu
-from .validate import check_command, check_parameters, number
+from .validate import check_command, check_parameters, check_steering, number, steering_limits
 
 PROGRESS_MIN_STEPS = 100_000  # flights with more communication points than this show a progress bar
 
 
 def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=0.0, stop_when=None,
-        progress=False, max_steps=None, on_warning=None, battery=None, summary_every=None):
+        progress=False, max_steps=None, on_warning=None, battery=None, summary_every=None, commands=None):
     """Fly from start_time to stop_time and record every `step` seconds.
 
     schedule(t, outputs) -> ballast command in kg, where outputs is a dict of the
@@ -52,11 +52,21 @@ def fly(schedule, stop_time, step=1.0, params=None, fmu=DEFAULT_FMU, start_time=
     capacity = params.get("tank_capacity", starts.get("tank_capacity", math.inf))
     ballast = Schedule("ballast_mass", lambda t, outputs: _command(schedule, t, outputs, capacity),
                        getattr(schedule, "rate", None), getattr(schedule, "breakpoints", None))
-    inputs = [ballast] + ([Schedule.of("battery_position", battery)] if battery else [])
+    commands = dict(commands or {}, **({"battery_position": battery} if battery else {}))
+    limits = steering_limits(params, md)
+    for name in limits:
+        if name in params:
+            check_steering(name, params[name], limits, " held over the flight")
+    inputs = [ballast] + [Schedule.of(name, command) for name, command in commands.items()]
     points = communication_points(inputs, stop_time, step, start_time, max_steps, also_every=summary_every)
-    if getattr(schedule, "breakpoints", None) is not None:  # open loop: every command is known now
+    open_loop = {"ballast_mass": schedule, **commands}
+    open_loop = {n: c for n, c in open_loop.items() if getattr(c, "breakpoints", None) is not None}
+    if open_loop:  # every command is known now
         for t, at, _ in points:
-            check_command(float(schedule(at, {})), capacity, f" at {number(at)} s")
+            if "ballast_mass" in open_loop:
+                check_command(float(schedule(at, {})), capacity, f" at {number(at)} s")
+            for name in limits.keys() & open_loop.keys():
+                check_steering(name, float(open_loop[name](at, {})), limits, f" at {number(at)} s")
     from .analysis import SUMMARY_OUTPUTS
     return fly_fmu(fmu, inputs, points=points, start_values=params, stop_when=stop_when,
                    progress=PROGRESS_MIN_STEPS if progress else None, on_warning=on_warning,

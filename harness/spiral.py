@@ -29,7 +29,7 @@ from scipy.optimize import root
 
 from .errors import HarnessError
 from .fmu import parameter_defaults
-from .trim import steady_glide, water_density
+from .trim import plane_params, steady_glide, water_density
 
 CONTINUATION_STEPS = 8  # rudder and roll reached in this many steps from the glide in the plane
 
@@ -56,8 +56,22 @@ class SteadySpiral:
     body_rates: tuple      # (P, Q, R)
     residual: float
 
+    # the names of a glide in the plane (harness.trim.SteadyGlide), so that a summary compares either alike
+    @property
+    def theta(self):
+        return self.pitch
+
+    @property
+    def glide_path_angle(self):
+        """The angle of the velocity through the water above the horizontal (the FMU's glide_path_angle)."""
+        return math.atan2(-self.descent_rate, self.horizontal_speed)
+
+    @property
+    def kind(self):
+        return "dive" if self.descent_rate > 0 else "climb"
+
     def as_dict(self):
-        return asdict(self)
+        return dict(asdict(self), theta=self.theta, glide_path_angle=self.glide_path_angle)
 
 
 def _params(params):
@@ -158,7 +172,7 @@ def steady_spiral(ballast_mass, rudder_angle=0.0, battery_roll=0.0, params=None)
     """The steady spiral at a constant ballast mass, rudder angle and battery roll (the battery's
     offset at the parameter battery_position), continued from the steady glide in the plane."""
     p = _params(params)
-    glide = steady_glide(ballast_mass, params)  # refuses a mass the tank cannot hold, or no glide
+    glide = steady_glide(ballast_mass, plane_params(params))  # refuses a mass the tank cannot hold, or no glide
     x = np.array([glide.speed * math.cos(glide.alpha), 0.0, glide.speed * math.sin(glide.alpha), 0.0, glide.theta, 0.0])
     scale = max(1.0, abs((p["m_h"] + ballast_mass - p["rho"] * p["v"]) * p["g"]))
     steps = CONTINUATION_STEPS if rudder_angle != 0.0 or battery_roll != 0.0 else 0  # else the glide in the plane
@@ -201,7 +215,7 @@ def turning_first_order(ballast_mass, params=None):
     R = Omega cos theta0, Q = 0, beta = V / V0. Written out from the balances by hand, apart from
     balances() above."""
     p = _params(params)
-    glide = steady_glide(ballast_mass, params)
+    glide = steady_glide(ballast_mass, plane_params(params))
     M, c, mm = mass_matrix(p, ballast_mass, p.get("battery_position", 0.0), 0.0)
     V0, a0, t0 = glide.speed, glide.alpha, glide.theta
     U0, W0 = V0 * math.cos(a0), V0 * math.sin(a0)

@@ -185,17 +185,24 @@ def linearization_depth(params=None):
     return max(p["z0"], p["surface_z"] + CLEARANCE * p["hull_height"] + 0.5 * p.get("hull_length", 0.0))
 
 
-def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
-    """Eigenvalues of the glider's motion linearized about the steady glide, from the FMU's own
-    derivatives (model exchange) at linearization_depth (held inputs among the params are set with them).
-    x and z do not act back on the motion under water and the tank is at rest, so the block of theta, the
-    momenta and the battery's offset decides: stable when every real part is negative."""
+PLANE_STATES = ("theta", "momentum_U", "momentum_W", "angular_momentum_CB", "battery_offset")
+# A steady spiral's: every state but the position, the heading (neither acts back under water in uniform
+# water) and the tank (at rest at its command): constant in the body frame through the turn
+SPIRAL_STATES = ("roll", "theta", "momentum_U", "momentum_V", "momentum_W", "angular_momentum_CB_x",
+                 "angular_momentum_CB", "angular_momentum_CB_z", "battery_offset", "battery_roll_angle")
+STEERING = ("rudder_angle", "battery_roll")  # the held inputs that turn the glider out of its plane
+
+
+def plane_params(params):
+    """params without the rudder and the battery roll: the glider in its vertical plane."""
+    return {k: v for k, v in (params or {}).items() if k not in STEERING}
+
+
+def _stability(start, inputs, keep, fmu, what):
+    """Eigenvalues of the FMU's own derivatives (model exchange, central differences) at the state its start
+    values give, kept to the states `keep` (the others do not act back on them)."""
     from .engine import ModelExchange
-    start = dict(params or {})
-    start.update(theta0=glide.theta, U0=glide.speed * math.cos(glide.alpha),
-                 W0=glide.speed * math.sin(glide.alpha), Q0=0.0, z0=linearization_depth(params))
-    with ModelExchange(fmu, start, {"ballast_mass": glide.ballast_mass},
-                       what="the FMU could not linearize the glide") as model:
+    with ModelExchange(fmu, start, inputs, what=what) as model:
         x0 = model.states()
         n = len(x0)
         jacobian = np.zeros((n, n))
@@ -207,11 +214,34 @@ def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
                 x[j] += sign * h
                 columns.append(model.derivatives(x))
             jacobian[:, j] = (columns[0] - columns[1]) / (2 * h)
+    index = [i for i, name in enumerate(model.fmu.states) if name in keep]
+    return Stability(sorted(np.linalg.eigvals(jacobian[np.ix_(index, index)]).tolist(), key=lambda e: (e.real, e.imag)))
+
+
+def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
+    """Eigenvalues of the glider's motion linearized about the steady glide, from the FMU's own
+    derivatives (model exchange) at linearization_depth (held inputs among the params are set with them).
+    x and z do not act back on the motion under water and the tank is at rest, so the block of theta, the
+    momenta and the battery's offset decides: stable when every real part is negative."""
+    start = plane_params(params)
+    start.update(theta0=glide.theta, U0=glide.speed * math.cos(glide.alpha),
+                 W0=glide.speed * math.sin(glide.alpha), Q0=0.0, z0=linearization_depth(params))
     # the vertical plane's motion: the third dimension's states do not act on it to first order about a
     # glide in the plane (the 3-D glider's lateral modes are apart: tests/test_three_d.py)
-    keep = [i for i, name in enumerate(model.fmu.states)
-            if name in ("theta", "momentum_U", "momentum_W", "angular_momentum_CB", "battery_offset")]
-    return Stability(sorted(np.linalg.eigvals(jacobian[np.ix_(keep, keep)]).tolist(), key=lambda e: (e.real, e.imag)))
+    return _stability(start, {"ballast_mass": glide.ballast_mass}, PLANE_STATES, fmu,
+                      "the FMU could not linearize the glide")
+
+
+def spiral_stability(spiral, params=None, fmu=DEFAULT_FMU):
+    """Eigenvalues of the glider's motion linearized about a steady spiral (harness.spiral.SteadySpiral), from
+    the FMU's own derivatives at linearization_depth, started at the spiral's attitude, body velocities and
+    rates with its commands: the block of SPIRAL_STATES, coupled in a turn, decides."""
+    start = plane_params(params)
+    (U, V, W), (P, Q, R) = spiral.body_velocity, spiral.body_rates
+    start.update(roll0=spiral.roll, theta0=spiral.pitch, U0=U, V0=V, W0=W, P0=P, Q0=Q, R0=R,
+                 z0=linearization_depth(params))
+    inputs = dict(ballast_mass=spiral.ballast_mass, rudder_angle=spiral.rudder_angle, battery_roll=spiral.battery_roll)
+    return _stability(start, inputs, SPIRAL_STATES, fmu, "the FMU could not linearize the spiral")
 
 
 @dataclass
@@ -259,3 +289,21 @@ def steady_glide(ballast_mass, params=None, fmu=DEFAULT_FMU):
                      f"{len(found.roots)} root(s) with |angle of attack| <= {math.degrees(ALPHA_RANGE):g} deg "
                      f"are unstable (see trim)")
     return found.glide
+
+
+def steady_state(ballast_mass, params=None, fmu=DEFAULT_FMU):
+    """The steady motion at a constant ballast mass with the commands held among params: the steady glide
+    in the plane (steady_glide) with the rudder amidships and the battery unrolled, else the steady spiral
+    (harness.spiral.steady_spiral at the held rudder_angle and battery_roll), which has the glide's names
+    (speed, alpha, theta, glide_path_angle)."""
+    params = dict(params or {})
+    rudder, roll = (float(params.get(name, 0.0)) for name in STEERING)
+    if rudder == 0.0 and roll == 0.0:
+        return steady_glide(ballast_mass, params, fmu)
+    return _steady_spiral(float(ballast_mass) + 0.0, rudder, roll, tuple(sorted(plane_params(params).items())))
+
+
+@functools.lru_cache(maxsize=256)
+def _steady_spiral(ballast_mass, rudder, roll, params):
+    from .spiral import steady_spiral
+    return steady_spiral(ballast_mass, rudder, roll, dict(params))

@@ -91,6 +91,31 @@ def check_command(mass, capacity, where="", remedy="raise --param tank_capacity 
                          f"kg]: the tank cannot hold it ({remedy})")
 
 
+STEERING_LIMITS = {"rudder_angle": "rudder_limit", "battery_roll": "battery_roll_limit"}  # command: its limit
+
+
+def steering_limits(params, md=None):
+    """{command: the largest magnitude the FMU flies it at} (rudder_limit, battery_roll_limit: the parameters'
+    values in params, else their start values)."""
+    md = md or model_description()
+    starts = {v.name: float(v.start) for v in md.modelVariables if v.causality == "parameter" and v.start is not None}
+    return {command: float(params.get(limit, starts.get(limit, math.inf))) for command, limit in STEERING_LIMITS.items()}
+
+
+def check_steering(name, value, limits, where="", said=None):
+    """A rudder or battery-roll command must lie within its limit: beyond it the FMU clamps the command (with a
+    logged warning, as a servo stops at its end) and would fly something else, so the harness refuses it.
+    said: the command as the user gave it (default: name, value in rad and deg)."""
+    limit = limits[name]
+    if not (math.isfinite(value) and abs(value) <= limit):
+        said = said or f"{name} {number(value)} rad ({math.degrees(value):.4g} deg)"
+        raise UsageError(f"{said}{where} is beyond "
+                         f"+-{STEERING_LIMITS[name]} = {number(limit)} rad ({math.degrees(limit):.4g} deg): the FMU "
+                         f"would clamp it and fly something else (lower the command or raise --param "
+                         f"{STEERING_LIMITS[name]})")
+    return value
+
+
 def check_with_fmu(params, fmu, option="--param"):
     """The FMU's own verdict on the parameters, before anything flies: a fresh instance is initialized with
     them, so that what the FMU checks beyond modelDescription.xml's bounds (tank_capacity > 0, battery_mass
