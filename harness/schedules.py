@@ -215,7 +215,7 @@ class CsvSchedule(PiecewiseLinear):
             try:
                 values = [parse_number(cell) for cell in row]
             except ValueError as error:
-                raise ValueError(f"{path}, row {number}: {', '.join(header)} must be finite numbers in plain "
+                raise ValueError(f"{path}, row {number}: {', '.join(header[:-1])} and {header[-1]} must be finite numbers in plain "
                                  f"decimal form ({error})") from None
             t, m = values[0], values[1]
             if m < 0 or (capacity is not None and m > capacity):
