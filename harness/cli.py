@@ -58,8 +58,12 @@ Scenarios:
   depth  closed loop: dive heavy (2.2 kg) to --target-depth, pump to light (0.56 kg), climb to
          --surface-depth, pump back, for --cycles cycles; the harness reads the FMU's depth at
          every communication step and sets the ballast input.
-  csv    your own schedule, --schedule-csv FILE with the header 'time,ballast_mass'
-         (linear between rows, two rows at one time make a step, held after the last row).
+  csv    your own schedule, --schedule-csv FILE with the header 'time,ballast_mass', optionally
+         followed by rudder_angle and battery_roll (rad) (linear between rows, two rows at one time
+         make a step, held after the last row).
+
+Out of the plane (fly): --rudder DEG, --battery-roll DEG and --current N,E[,D] hold the steering and a
+uniform current over the whole flight; a flight that leaves the plane also plots its track from above.
 
 The flight does not depend on --step: the schedule's corners are communication points too.
 """
