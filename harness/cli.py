@@ -619,11 +619,12 @@ def report_spiral(ballast_mass, rudder, roll, params, fmu):
     (the FMU linearized about it)."""
     from .spiral import steady_spiral
     from .trim import linearization_depth, spiral_stability
-    spiral = steady_spiral(ballast_mass, rudder, roll, params)
+    spiral = steady_spiral(ballast_mass, rudder, roll, params, fmu)
     stability = spiral_stability(spiral, params, fmu)
     p = {**parameter_defaults(), **params}
-    way = "to starboard" if spiral.turn_rate > 0 else "to port" if spiral.turn_rate < 0 else "no turn"
-    print(f"{'stable' if stability.stable else 'UNSTABLE'} steady spiral ({spiral.kind}, turning {way}) at "
+    way = ("turning to starboard" if spiral.turn_rate > 0 else "turning to port" if spiral.turn_rate < 0 else
+           "no turn: the commands move nothing that turns it, the glide in the plane")
+    print(f"{'stable' if stability.stable else 'UNSTABLE'} steady spiral ({_describe_kind(spiral)}, {way}) at "
           f"ballast_mass = {number(ballast_mass)} kg, rudder {_degrees(rudder)}, battery roll {_degrees(roll)}:")
     print(f"  speed             {spiral.speed:.6f} m/s (through the water)")
     print(f"  angle of attack   {_degrees(spiral.alpha)}")

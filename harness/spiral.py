@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import root
 
 from .errors import HarnessError
-from .fmu import parameter_defaults
+from .fmu import DEFAULT_FMU, parameter_defaults
 from .trim import plane_params, steady_glide, water_density
 
 CONTINUATION_STEPS = 8  # rudder and roll reached in this many steps from the glide in the plane
@@ -69,6 +69,10 @@ class SteadySpiral:
     @property
     def kind(self):
         return "dive" if self.descent_rate > 0 else "climb"
+
+    @property
+    def upside_down(self):
+        return abs(math.remainder(self.pitch, 2 * math.pi)) > math.pi / 2
 
     def as_dict(self):
         return dict(asdict(self), theta=self.theta, glide_path_angle=self.glide_path_angle)
@@ -168,14 +172,19 @@ def attitude_and_momentum_rates(p, mass, roll, pitch, momenta, rudder=0.0):
     return np.concatenate([angle_rates, momentum_rates(p, mass, v, velocities[3:], roll, pitch, rudder)])
 
 
-def steady_spiral(ballast_mass, rudder_angle=0.0, battery_roll=0.0, params=None):
+def steady_spiral(ballast_mass, rudder_angle=0.0, battery_roll=0.0, params=None, fmu=DEFAULT_FMU):
     """The steady spiral at a constant ballast mass, rudder angle and battery roll (the battery's
-    offset at the parameter battery_position), continued from the steady glide in the plane."""
+    offset at the parameter battery_position), continued from the steady glide in the plane (the one
+    the glider settles into, by the stability of fmu's linearized motion)."""
     p = _params(params)
-    glide = steady_glide(ballast_mass, plane_params(params))  # refuses a mass the tank cannot hold, or no glide
+    glide = steady_glide(ballast_mass, plane_params(params), fmu)  # refuses a mass the tank cannot hold, or no glide
     x = np.array([glide.speed * math.cos(glide.alpha), 0.0, glide.speed * math.sin(glide.alpha), 0.0, glide.theta, 0.0])
     scale = max(1.0, abs((p["m_h"] + ballast_mass - p["rho"] * p["v"]) * p["g"]))
-    steps = CONTINUATION_STEPS if rudder_angle != 0.0 or battery_roll != 0.0 else 0  # else the glide in the plane
+    # Commands that move nothing which turns the glider (a battery of no mass rolled, a rudder of no
+    # coefficients) leave the glide in the plane a root of the turn's balances: it is the spiral, exactly (a
+    # solve would turn at a rate of round-off, a radius of 1e42 m)
+    untouched = np.max(np.abs(balances(p, ballast_mass, rudder_angle, battery_roll, x))) < 1e-11 * scale
+    steps = 0 if untouched else CONTINUATION_STEPS
     for k in range(1, steps + 1):
         rudder, roll = rudder_angle * k / CONTINUATION_STEPS, battery_roll * k / CONTINUATION_STEPS
         mass = mass_matrix(p, ballast_mass, p.get("battery_position", 0.0), roll)

@@ -300,10 +300,13 @@ def steady_state(ballast_mass, params=None, fmu=DEFAULT_FMU):
     rudder, roll = (float(params.get(name, 0.0)) for name in STEERING)
     if rudder == 0.0 and roll == 0.0:
         return steady_glide(ballast_mass, params, fmu)
-    return _steady_spiral(float(ballast_mass) + 0.0, rudder, roll, tuple(sorted(plane_params(params).items())))
+    from .fmu import require_fmu
+    fmu = Path(require_fmu(fmu))
+    return _steady_spiral(float(ballast_mass) + 0.0, rudder, roll, tuple(sorted(plane_params(params).items())),
+                          str(fmu), fmu.stat().st_mtime_ns)
 
 
 @functools.lru_cache(maxsize=256)
-def _steady_spiral(ballast_mass, rudder, roll, params):
+def _steady_spiral(ballast_mass, rudder, roll, params, fmu, mtime):
     from .spiral import steady_spiral
-    return steady_spiral(ballast_mass, rudder, roll, dict(params))
+    return steady_spiral(ballast_mass, rudder, roll, dict(params), fmu)

@@ -259,3 +259,27 @@ def test_bad_steering_schedules_are_refused_in_one_line_with_nothing_written(fmu
 def test_a_raised_limit_lets_the_command_through(fmu, tmp_path):
     run = harness("trim", "--ballast-mass", 2.2, "--rudder", 30, "--param", "rudder_limit=0.6")
     assert run.returncode == 0 and "rudder +0.523599 rad (+30.000 deg)" in run.stdout, run.stderr
+
+
+def test_trim_says_no_turn_when_the_commands_move_nothing_that_turns(fmu):
+    """The default glider's battery has no mass (battery_mass = 0): rolling it turns nothing, and trim says so
+    rather than a turn rate of round-off on a circle of 1e42 m."""
+    run = harness("trim", "--ballast-mass", 2.2, "--battery-roll", 10)
+    assert run.returncode == 0, run.stderr
+    assert "no turn: the commands move nothing that turns it" in run.stdout.splitlines()[0]
+    assert printed(run.stdout, "turn rate") == 0 and "infinite (no turn)" in run.stdout
+    plane = harness("trim", "--ballast-mass", 2.2)
+    for label in ("speed", "angle of attack", "pitch", "glide-path angle", "horizontal speed"):
+        assert printed(run.stdout, label) == printed(plane.stdout, label), label
+
+
+def test_trim_of_a_spiral_is_the_same_with_either_fmi_version(fmu):
+    runs = [harness("trim", "--ballast-mass", 0.56, "--rudder", -12, "--fmi", fmi) for fmi in (2, 3)]
+    assert runs[0].returncode == 0 and runs[0].stdout == runs[1].stdout, (runs[0].stderr, runs[1].stderr)
+
+
+def test_a_capsized_glider_spirals_upside_down_and_trim_says_so(fmu):
+    run = harness("trim", "--ballast-mass", 2.2, "--rudder", 10, "--param", "z_CB_h=-0.1")
+    assert run.returncode == 0, run.stderr
+    assert "upside down (|pitch| > 90 deg: the glider has capsized)" in run.stdout.splitlines()[0]
+    assert abs(printed(run.stdout, "pitch")) > math.pi / 2
