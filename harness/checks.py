@@ -27,6 +27,27 @@ def _glide(g):
     return f"{g['kind']} at {g['start']:.0f} s"
 
 
+def _in_plane(results):
+    names = results.dtype.names
+    return all(name not in names or not np.any(results[name]) for name in ("y", "roll"))
+
+
+def _forward(results):
+    """The glider flies forwards. In the plane: x never decreases. Out of it (a turn has x decrease, as it
+    should): the horizontal velocity through the water along the heading, U cos(theta) + (V sin(roll) +
+    W cos(roll)) sin(theta) in the body's velocities, is never negative at a sample (in the plane that is
+    x's rate)."""
+    if _in_plane(results):
+        dx = np.diff(results["x"])
+        worst = float(dx.min()) if len(dx) else 0.0
+        return Check("x never decreases", worst >= -1e-9, f"smallest step in x: {worst:.3g} m")
+    theta, roll = results["theta"], results["roll"]
+    ahead = results["U"] * np.cos(theta) + (results["V"] * np.sin(roll) + results["W"] * np.cos(roll)) * np.sin(theta)
+    worst = float(ahead.min())
+    return Check("flies forwards through the water", worst >= -1e-9,
+                 f"out of the plane; smallest horizontal speed along the heading: {worst:.3g} m/s")
+
+
 def check_flight(results, glides, golden=None):
     """Every check on one flight; golden is a structured array or None. A failed check's detail says what
     was found."""
@@ -36,9 +57,7 @@ def check_flight(results, glides, golden=None):
     out = [Check("has dives and climbs", bool(dives and climbs),
                  f"{len(dives)} dives and {len(climbs)} climbs of at least a minute")]
 
-    dx = np.diff(results["x"])
-    worst = float(dx.min()) if len(dx) else 0.0
-    out.append(Check("x never decreases", worst >= -1e-9, f"smallest step in x: {worst:.3g} m"))
+    out.append(_forward(results))
 
     wrong = [f"{_glide(g)} changed depth by {g['depth_change']:+.3f} m" for g in checked
              if (g["kind"] == "dive") != (g["depth_change"] > 0)]

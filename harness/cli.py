@@ -40,7 +40,8 @@ from .fmu import BUILDS, REPO, choose_fmu, fmi_version, glider_model_description
 from .output import OutputFolder, folder_argument, write_error
 from .schedules import CsvSchedule, DepthSchedule, PaperSchedule
 from .validate import (MAX_MISSIONS, MAX_STEPS, MAX_STEPS_ENV, check_command, check_parameter, check_parameters,
-                       check_steering, check_with_fmu, check_work, number, parse_number, steering_limits)
+                       check_steering, check_with_fmu, check_work, number, parse_number, parse_numbers,
+                       steering_limits)
 from .vehicles import add_vehicle_option
 
 GOLDEN = REPO / "tests" / "data" / "golden_paper.csv"
@@ -200,14 +201,10 @@ def steering_params(args, given, params, md=None):
 
 def current_vector(text):
     """--current N,E[,D]: the water's velocity north, east (and down), m/s."""
-    parts = text.split(",")
     try:
-        values = [parse_number(part) for part in parts]
+        return tuple(parse_numbers(text, (2, 3)))
     except ValueError as error:
         raise argparse.ArgumentTypeError(f"expected N,E or N,E,D in m/s: {error}") from None
-    if len(values) not in (2, 3):
-        raise argparse.ArgumentTypeError(f"expected N,E or N,E,D in m/s (two or three numbers), got {text!r}")
-    return tuple(v + 0.0 for v in values)
 
 
 def add_steering_options(p, what="held over the flight"):

@@ -23,6 +23,7 @@ from .engine import Input
 from .cli import DEEPEST_OCEAN
 from .errors import FlightError, UsageError
 from .fmu import REPO
+from .validate import parse_numbers
 
 CONTROLLER_MD = REPO / "fmu_src" / "controller" / "modelDescription.xml"
 EARTH_RADIUS = 6371008.8  # m, the mean radius (IUGG): north and east of a route's first point, locally flat
@@ -196,13 +197,10 @@ def uniform(north, east):
 
 def parse_current(text):
     """--current N,E in m/s."""
-    parts = (text or "").split(",")
     try:
-        north, east = (float(p) for p in parts)
-    except ValueError:
-        raise UsageError(f"--current expects N,E in m/s (e.g. 0.2,0), got {text!r}") from None
-    if not (math.isfinite(north) and math.isfinite(east)):
-        raise UsageError(f"--current {text}: both components must be finite numbers")
+        north, east = parse_numbers(text or "", (2,))
+    except ValueError as error:
+        raise UsageError(f"--current expects N,E in m/s (e.g. 0.2,0): {error}") from None
     return uniform(north, east)
 
 

@@ -35,6 +35,15 @@ def parse_number(text):
     return value
 
 
+def parse_numbers(text, counts):
+    """Comma-separated numbers (each by parse_number), as many as one of counts, else ValueError saying why."""
+    values = [parse_number(part) for part in str(text).split(",")]
+    if len(values) not in counts:
+        words = " or ".join(("one", "two", "three", "four")[n - 1] for n in counts)
+        raise ValueError(f"{words} comma-separated numbers, got {text!r}")
+    return [v + 0.0 for v in values]
+
+
 def number(value):
     """A number as the harness prints it in messages: the shortest form that reads back the same (2.5000001,
     not 2.5), 0 rather than -0, no trailing .0."""

@@ -4,14 +4,12 @@ every bad command refused in one line with nothing written."""
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import REPO
-from harness import results as results_io
+from conftest import REPO, harness
+from harness import checks, results as results_io
 from harness.spiral import steady_spiral
 from harness.trim import SPIRAL_STATES, spiral_stability
 
@@ -20,11 +18,6 @@ from harness.trim import SPIRAL_STATES, spiral_stability
 # 0.25/s, so what is left is the integrator's.
 SETTLED = 1e-8
 PRINTED = 2e-5  # trim prints six significant digits (rates) or six decimals (angles in rad, speeds)
-
-
-def harness(*args):
-    return subprocess.run([sys.executable, "-m", "harness", *map(str, args)], cwd=REPO, capture_output=True,
-                          text=True, timeout=300)
 
 
 def constant_ballast(tmp_path, mass=2.2, **columns):
@@ -208,6 +201,24 @@ def test_a_turning_flight_plots_its_track_from_above(turns):
     assert "9 plots" in turns[10][2]
 
 
+
+def test_check_judges_a_turning_flight_by_its_way_through_the_water(turns):
+    """In a turn x decreases, as it should: out of the plane check asks instead that the horizontal velocity
+    through the water along the heading never be negative. It passes on the turn and fails on the same flight
+    with its body velocities reversed."""
+    folder = turns[10][1]
+    run = harness("check", folder, "--no-golden")  # one long dive: "has dives and climbs" fails, as it should
+    assert "PASS  flies forwards through the water" in run.stdout, run.stdout + run.stderr
+    assert "x never decreases" not in run.stdout
+    flown = results_io.read_csv(folder / "results.csv")
+    assert np.diff(flown["x"]).min() < -1.0  # the turn takes x back
+    backwards = flown.copy()
+    for name in ("U", "V", "W"):
+        backwards[name] = -flown[name]
+    found = {c.name: c for c in checks.check_flight(backwards, [])}
+    assert not found["flies forwards through the water"].passed
+
+
 @pytest.mark.parametrize("args, message", [
     (("fly", "--rudder", 30), "--rudder 30 deg is beyond +-rudder_limit = 0.45 rad"),
     (("fly", "--rudder", -25.8), "--rudder -25.8 deg is beyond +-rudder_limit"),
@@ -217,8 +228,8 @@ def test_a_turning_flight_plots_its_track_from_above(turns):
     (("fly", "--rudder", "nan"), "argument --rudder: expected a finite number, got 'nan'"),
     (("fly", "--rudder", "1_0"), "argument --rudder: expected a finite number"),
     (("fly", "--battery-roll", "inf"), "argument --battery-roll: expected a finite number"),
-    (("fly", "--current", "0.1"), "two or three numbers"),
-    (("fly", "--current", "0.1,0.2,0.3,0.4"), "two or three numbers"),
+    (("fly", "--current", "0.1"), "two or three comma-separated numbers"),
+    (("fly", "--current", "0.1,0.2,0.3,0.4"), "two or three comma-separated numbers"),
     (("fly", "--current", "0.1,north"), "expected N,E or N,E,D in m/s"),
     (("fly", "--current", "nan,0"), "must be finite"),
     (("fly", "--rudder", 5, "--param", "rudder_angle=0.1"), "--rudder and --param rudder_angle both set rudder_angle"),

@@ -266,7 +266,7 @@ def test_a_bad_route_or_profile_is_refused_in_one_line_and_nothing_is_written(tm
 def test_a_bad_current_is_refused_in_one_line(tmp_path, command):
     (tmp_path / "ok.csv").write_text("north,east\n0,0\n0,100\n")
     extra = ["--waypoints", tmp_path / "ok.csv", "--vary", "heavy=2:2.2"] if command == "sweep" else []
-    for text in ("0.2", "a,b", "nan,0"):
+    for text in ("0.2", "a,b", "nan,0", "1_0,0"):
         run = run_cli("--current", text, *extra, "--output-dir", tmp_path / "out", command=command)
         assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and "--current" in run.stderr
     assert not (tmp_path / "out").exists()
