@@ -18,6 +18,13 @@ allow_degenerate returns it anyway, saying so in the report. The default fit set
 recordings determine: DEFAULT_FIT less the battery's mass where no battery moves, and less, one at a
 time, the worst determined of the OPTIONAL parameters while the fit is degenerate (each held at its
 start, the report saying why); a degenerate fit of the first guess's own parameters is refused.
+
+The heading and the roll (on request: lateral): after the longitudinal fit, the rudder's and the lateral
+coefficients are fitted on the heading rate (per 0.1 deg/s: 31 s smoothing of the unwrapped heading,
+replay.heading_rate, the same for the flight) and roll (per degree) errors of the same glides, with the
+same refusals. DEFAULT_LATERAL is the documented default set; fitting K_MY_delta scales the rudder's
+side force K_delta (and its roll moment K_MR_delta, unless that is fitted too) by the same factor: one
+rudder, its geometry held (RUDDER).
 """
 
 import math
@@ -29,7 +36,7 @@ from .errors import FlightError, HarnessError, UsageError
 from .first_guess import first_guess
 from .params import CALIBRATE_MARK
 from .recordings import Recording
-from .replay import Replayer, check_tank, glider, rms
+from .replay import Replayer, check_tank, glider, heading_rate, recorded_roll, rms
 
 # The default fit set: the first guess's (ballasting, drag, trim), and OPTIONAL ones a recording may or may not
 # determine. The lift slope K_alpha is held at the vehicle's (published) value, as gliderflight holds its
@@ -37,6 +44,30 @@ from .replay import Replayer, check_tank, glider, rms
 DEFAULT_FIT = ("ballast_density", "K_D0", "K_M", "z_CB_h", "x_CB_h", "battery_mass", "hull_compressibility")
 OPTIONAL = ("K_M", "battery_mass", "hull_compressibility")
 BATTERY_PARAMETERS = ("battery_mass", "battery_x")
+# The lateral fit's default set: the rudder's yaw moment, the weathercock stability and the fin's zero for the
+# heading; the roll moments of the side-slip and of the rudder and the attitude sensor's offset for the roll.
+DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset")
+LATERAL_OPTIONAL = ("K_MR", "K_MY", "K_MR_delta")
+ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_P", "K_P_linear", "roll_offset")
+# Fitting the first scales the others by the same factor: the rudder's side force and roll moment are its lift
+# at its arm and height, which the yaw moment's fit does not change (unless they are fitted themselves).
+RUDDER = {"K_MY_delta": ("K_delta", "K_MR_delta")}
+LATERAL = {
+    "K_MY_delta": (0.0, 500.0, 1.0),
+    "K_delta": (0.0, 1000.0, 1.0),
+    "K_MR_delta": (-500.0, 500.0, 1.0),
+    "K_MY": (0.0, 2000.0, 10.0),
+    "K_R": (0.0, 5000.0, 10.0),
+    "K_R_linear": (0.0, 100.0, 1.0),
+    "K_beta": (0.0, 2000.0, 10.0),
+    "K_MR": (-500.0, 500.0, 1.0),
+    "K_P": (0.0, 2000.0, 10.0),
+    "K_P_linear": (0.0, 100.0, 1.0),
+    "fin_offset": (-0.2, 0.2, 0.01),
+    "roll_offset": (-0.2, 0.2, 0.01),
+}
+HEADING_RATE_UNIT = math.radians(0.1)  # rad/s: a lateral residual of 1 is 0.1 deg/s of heading rate
+ROLL_UNIT = math.radians(1)            # rad: or 1 degree of roll
 # name: (lower, upper, scale where the start value is 0). Only these may be fitted: geometry and
 # coefficients that a recording of depth and pitch can tell apart. Mass and volume are not (the
 # buoyancy sees their balance, ballast_density), nor the tank water at zero pumped, initial
@@ -58,6 +89,8 @@ TUNABLE = {
     "added_mass_U": (0.0, 200.0, 1.0),
     "added_mass_W": (0.0, 200.0, 10.0),
     "added_inertia_Q": (0.0, 100.0, 1.0),
+    "K_Q_linear": (0.0, 100.0, 1.0),
+    **LATERAL,
 }
 RATE_UNIT = 0.01               # m/s: a residual of 1 is 1 cm/s of depth rate
 PITCH_UNIT = math.radians(1)   # rad: or 1 degree of pitch
@@ -118,29 +151,39 @@ class _Degenerate(Exception):
 
 
 def calibrate(recs, fit=None, train=None, params=None, fmu=None, max_flights=MAX_FLIGHTS, vehicle=None,
-              allow_degenerate=False, progress=None):
+              allow_degenerate=False, progress=None, lateral=False):
     """Least-squares fit of one parameter set to one recording or several (each flown from its own start in
     its own water); returns (parameters, fit report). params: the start (over the vehicle, default the
     shallow Slocum); without it, the first guess from the training samples. The default fit set (fit None)
     is DEFAULT_FIT less what the recordings cannot determine: the battery's mass without a battery that
     moves, and then, one at a time, an OPTIONAL parameter the fit leaves undetermined (held at its start,
-    said in the report's "held"). progress(phase, flights, rms) is told of each flight. Raises
-    CalibrationError (UsageError for a start the fit cannot use)."""
+    said in the report's "held"). Names of LATERAL in fit, or lateral=True (DEFAULT_LATERAL for the names
+    fit does not give), are fitted after the longitudinal ones on the heading rate and the roll; a fit of
+    lateral names alone holds the longitudinal parameters at their start. progress(phase, flights, rms) is
+    told of each flight. Raises CalibrationError (UsageError for a start the fit cannot use)."""
     recs = [recs] if isinstance(recs, Recording) else list(recs)
     check_same_glider(recs)
     masks = training_masks(recs, train)
     chosen = fit is not None
-    fit = tuple(fit) if chosen else default_fit(recs, masks)
-    check_fit_names(fit)
+    if chosen:
+        check_fit_names(tuple(fit))
+    longitudinal = tuple(n for n in fit if n not in LATERAL) if chosen else default_fit(recs, masks)
+    sideways = tuple(n for n in fit if n in LATERAL) if chosen else ()
+    lateral_chosen = bool(sideways)
+    if lateral and not sideways:
+        sideways = default_lateral(recs)
+    if sideways:
+        check_lateral_recordings(recs, sideways)
     base = glider(base=vehicle)
     n = int(sum(m.sum() for m in masks))
     if n == 0 and train is not None:
         spans = ", ".join(f"{r.name} spans 0..{r.time[-1]:.0f} s" for r in recs)
         raise CalibrationError(f"--train {train[0]:g}:{train[1]:g} holds none of the recordings' glide samples ({spans})")
-    if n < 2 * len(fit) + 2:
+    most = max(len(longitudinal), len(sideways))
+    if n < 2 * most + 2:
         where = "" if train is None else f" between {train[0]:g} and {train[1]:g} s"
         raise CalibrationError(f"{', '.join(r.source for r in recs)}: {n} scored samples{where}; at least "
-                               f"{2 * len(fit) + 2} are needed for {len(fit)} parameters")
+                               f"{2 * most + 2} are needed for {most} parameters")
     guess_text = None
     if params is None:
         guess, guess_text = first_guess(recs, base, masks)
@@ -149,70 +192,140 @@ def calibrate(recs, fit=None, train=None, params=None, fmu=None, max_flights=MAX
         start = glider(params, base=base)
     for rec in recs:
         check_tank(rec, start)
-    for name in fit:
+    for name in longitudinal + sideways:
         low, high, _ = TUNABLE[name]
         if not low <= start[name] <= high:
             raise UsageError(f"the start value {name} = {start[name]:g} is outside its fit range [{low:g}, {high:g}]")
     replayer = Replayer(fmu) if fmu else Replayer()
-    held = {}
     flights = [0]
     try:
-        while True:
-            try:
-                fitted, report = _fit(recs, masks, fit, start, replayer, flights, max_flights, progress)
-                break
-            except _Degenerate as d:
-                optional = [name for name in d.worst if name in OPTIONAL]
-                if chosen or not optional:
-                    if not allow_degenerate:
-                        raise CalibrationError(f"{', '.join(r.name for r in recs)}: {d.line} (fit fewer parameters "
-                                               f"with --fit, or --allow-degenerate to keep it)") from None
-                    fitted, report = d.fitted, d.report
-                    report["degenerate"] = d.line
-                    break
-                held[optional[0]] = d.line
-                fit = tuple(name for name in fit if name != optional[0])
+        fitted, report = start, None
+        if longitudinal:
+            fitted, report = _stage(recs, masks, longitudinal, start, replayer, flights, max_flights, progress,
+                                    LONGITUDINAL_STAGE, chosen, allow_degenerate)
+        if sideways:
+            fitted, side = _stage(recs, masks, sideways, fitted, replayer, flights, max_flights, progress,
+                                  LATERAL_STAGE, lateral_chosen, allow_degenerate)
+            if report is None:
+                report = side
+                report["longitudinal"] = "held at the start (only lateral parameters were asked for)"
+            else:
+                report["lateral"] = side
+                report["flights"] = flights[0]
     finally:
         replayer.close()
     report.update(train=list(train) if train is not None else "all", recordings=[str(r.source) for r in recs])
-    if held:
-        report["held"] = {name: f"held at its start {start[name]:.6g}: {why}" for name, why in held.items()}
     if guess_text:
         report["first_guess"] = guess_text
     return fitted, report
 
 
-def _fit(recs, masks, fit, start, replayer, flights, max_flights, progress):
+def default_lateral(recs):
+    """DEFAULT_LATERAL less the roll's parameters where a recording has no roll record."""
+    return tuple(n for n in DEFAULT_LATERAL if n not in ROLL_PARAMETERS or all(r.roll is not None for r in recs))
+
+
+def check_lateral_recordings(recs, names):
+    for rec in recs:
+        if rec.heading is None or (rec.fin is None and rec.battery_roll is None):
+            raise CalibrationError(f"{rec.name} has no {'heading' if rec.heading is None else 'fin or battery roll'} "
+                                   f"record: the lateral fit ({', '.join(names)}) needs the heading and the steering")
+        roll = [n for n in names if n in ROLL_PARAMETERS]
+        if roll and rec.roll is None:
+            raise CalibrationError(f"{rec.name} has no roll record: {', '.join(roll)} cannot be fitted")
+
+
+def _stage(recs, masks, fit, start, replayer, flights, max_flights, progress, stage, chosen, allow_degenerate):
+    """One fit (longitudinal or lateral) with the default set's holding of undetermined OPTIONAL parameters;
+    (parameters, report)."""
+    held = {}
+    optional_names = stage["optional"]
+    while True:
+        try:
+            fitted, report = _fit(recs, masks, fit, start, replayer, flights, max_flights, progress, stage)
+            break
+        except _Degenerate as d:
+            optional = [name for name in d.worst if name in optional_names]
+            if chosen or not optional:
+                if not allow_degenerate:
+                    raise CalibrationError(f"{', '.join(r.name for r in recs)}: {stage['label']}{d.line} (fit fewer "
+                                           f"parameters with --fit, or --allow-degenerate to keep it)") from None
+                fitted, report = d.fitted, d.report
+                report["degenerate"] = d.line
+                break
+            held[optional[0]] = d.line
+            fit = tuple(name for name in fit if name != optional[0])
+    if held:
+        report["held"] = {name: f"held at its start {start[name]:.6g}: {why}" for name, why in held.items()}
+    return fitted, report
+
+
+def _longitudinal_targets(rec, mask, p):
+    return [rec.depth_rate()[mask], rec.pitch[mask]]
+
+
+def _longitudinal_residuals(rec, mask, flown, targets, p):
+    return [(flown["depth_rate"][mask] - targets[0]) / RATE_UNIT, (flown["theta"][mask] - targets[1]) / PITCH_UNIT]
+
+
+def _lateral_targets(rec, mask, p):
+    return [heading_rate(rec.time, rec.heading)[mask]] + ([None] if rec.roll is not None else [])
+
+
+def _lateral_residuals(rec, mask, flown, targets, p):
+    parts = [(flown["heading_rate"][mask] - targets[0]) / HEADING_RATE_UNIT]
+    if len(targets) > 1:  # the recorded roll depends on roll_offset, which may be fitted
+        parts.append((flown["roll"][mask] - recorded_roll(rec, p)[mask]) / ROLL_UNIT)
+    return parts
+
+
+# what each fit compares: (residual parts' names, their units), the recording's targets and the residuals
+LONGITUDINAL_STAGE = dict(label="", optional=OPTIONAL, parts=(("depth_rate_rms", RATE_UNIT), ("pitch_rms", PITCH_UNIT)),
+                          targets=_longitudinal_targets, residuals=_longitudinal_residuals)
+LATERAL_STAGE = dict(label="the lateral fit: ", optional=LATERAL_OPTIONAL,
+                     parts=(("heading_rate_rms", HEADING_RATE_UNIT), ("roll_rms", ROLL_UNIT)),
+                     targets=_lateral_targets, residuals=_lateral_residuals)
+
+
+def with_rudder(p, fit, start):
+    """p with the rudder's K_delta (and K_MR_delta unless fitted) scaled as K_MY_delta was (RUDDER)."""
+    for lead, followers in RUDDER.items():
+        if lead in fit and start[lead] != 0:
+            factor = p[lead] / start[lead]
+            p.update({name: start[name] * factor for name in followers if name not in fit})
+    return p
+
+
+def _fit(recs, masks, fit, start, replayer, flights, max_flights, progress, stage=LONGITUDINAL_STAGE):
     """One least-squares fit of the names `fit` from start; (parameters, report), or _Degenerate."""
     scale = np.array([abs(start[n]) if start[n] != 0 else TUNABLE[n][2] for n in fit])
     lower = np.array([TUNABLE[n][0] for n in fit]) / scale
     upper = np.array([TUNABLE[n][1] for n in fit]) / scale
     x0 = np.array([start[n] for n in fit]) / scale
-    targets = [(rec, mask, rec.depth_rate()[mask], rec.pitch[mask]) for rec, mask in zip(recs, masks)]
+    targets = [(rec, mask, stage["targets"](rec, mask, start)) for rec, mask in zip(recs, masks)]
     n = int(sum(m.sum() for m in masks))
     failures = []
 
     def unpack(x):
-        return dict(start, **{name: float(v) for name, v in zip(fit, x * scale)})
+        return with_rudder(dict(start, **{name: float(v) for name, v in zip(fit, x * scale)}), fit, start)
 
     def residuals(x):
         if flights[0] >= max_flights:
             raise _Budget
         p = unpack(x)
         parts = []
-        for rec, mask, rate, pitch in targets:
+        for rec, mask, target in targets:
             try:
                 flown = replayer.fly(rec, p)
             except FlightError as error:
                 failures.append(str(error))
-                parts.append(np.full(2 * len(rate), 1e3))  # a flight the FMU refuses is far from the data
+                parts.append(np.full(len(target) * int(mask.sum()), 1e3))  # a flight the FMU refuses is far off
                 continue
-            parts.append(np.concatenate([(flown["depth_rate"][mask] - rate) / RATE_UNIT,
-                                         (flown["theta"][mask] - pitch) / PITCH_UNIT]))
+            parts.append(np.concatenate(stage["residuals"](rec, mask, flown, target, p)))
         flights[0] += 1
         r = np.concatenate(parts)
         if progress is not None:
-            progress("fit", flights[0], math.sqrt(np.mean(r ** 2)))
+            progress(stage["label"].rstrip(": ") or "fit", flights[0], math.sqrt(np.mean(r ** 2)))
         return r
 
     try:
@@ -241,10 +354,15 @@ def _fit(recs, masks, fit, start, replayer, flights, max_flights, progress):
                            at_bound=name in at_bound)
                 for name, e, s in zip(fit, errors, scale)},
         samples=n, flights=flights[0], message=result.message,
-        depth_rate_rms=rate_rms(final, targets), pitch_rms=pitch_rms(final, targets),
-        start_depth_rate_rms=rate_rms(initial, targets), start_pitch_rms=pitch_rms(initial, targets),
         jacobian_condition=condition, condition_limit=CONDITION_LIMIT,
     )
+    for k, (name, unit) in enumerate(stage["parts"]):
+        if k < len(targets[0][2]):
+            report[name] = part_rms(final, targets, k, unit)
+            report["start_" + name] = part_rms(initial, targets, k, unit)
+    followers = {f: fitted[f] for lead, fs in RUDDER.items() if lead in fit for f in fs if f not in fit}
+    if followers:
+        report["scaled_with_the_rudder"] = followers
     problems = []
     if not final @ final < initial @ initial:
         problems.append(f"the fit did not improve on its start (RMS {math.sqrt(np.mean(initial ** 2)):.4g})")
@@ -289,20 +407,11 @@ def determination(jac, residual, names):
     return errors, condition, weak
 
 
-def rate_rms(r, targets):
-    return rms(np.concatenate(split(r, targets)[0]) * RATE_UNIT)
-
-
-def pitch_rms(r, targets):
-    return rms(np.concatenate(split(r, targets)[1]) * PITCH_UNIT)
-
-
-def split(r, targets):
-    """The depth-rate and pitch residuals of each recording, out of the concatenated vector."""
-    rates, pitches, at = [], [], 0
-    for _, _, rate, _ in targets:
-        n = len(rate)
-        rates.append(r[at:at + n])
-        pitches.append(r[at + n:at + 2 * n])
-        at += 2 * n
-    return rates, pitches
+def part_rms(r, targets, k, unit):
+    """The RMS of the k-th residual part (in its unit) over every recording, out of the concatenated vector."""
+    chosen, at = [], 0
+    for _, mask, target in targets:
+        n = int(mask.sum())
+        chosen.append(r[at + k * n:at + (k + 1) * n])
+        at += len(target) * n
+    return rms(np.concatenate(chosen) * unit)

@@ -20,6 +20,8 @@ REPLAY_PARAMETERS = {
     "ballast_density": "kg/m3: the water in which the glider is neutral with the pump at ballast_pumped (v follows)",
     "ballast_pumped": "m3: the pumped volume at which the glider was trimmed neutral (positive: lighter)",
     "hull_compressibility": "1/Pa: the hull's volume shrinks as v (1 - hull_compressibility p)",
+    "fin_offset": "rad: the recorded fin angle at which the glider holds its heading (rudder_angle = m_fin - fin_offset)",
+    "roll_offset": "rad: what the glider's attitude sensor reads with the glider level (its roll is m_roll - roll_offset)",
 }
 METADATA_KEYS = ("fit", "vehicle")  # calibrate's report; a vehicle file's name, description and sources
 

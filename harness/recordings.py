@@ -1,18 +1,26 @@
 """Recorded glider missions: Slocum dbd/ebd files (through dbdreader) or a CSV, checked and in SI units.
 
 A CSV recording has the header `time,depth,pitch,ballast_pumped` and optionally `battery_position`,
-`density`, `pressure` and `m_speed`, in the units a Slocum logs them: time s, depth m (down), pitch
-rad (nose up), ballast pumped cc (positive: water pushed out or oil into the bladder, lighter),
-battery position inches (forward positive), in-situ density kg/m3, pressure dbar (gauge; else from
-the depth), m_speed m/s (the glider's own speed estimate, for comparison only). Every row must be
-complete, in plain decimal numbers.
+`density`, `pressure`, `m_speed`, `heading`, `roll`, `fin` and `battery_roll`, in the units a Slocum
+logs them: time s, depth m (down), pitch rad (nose up), ballast pumped cc (positive: water pushed out
+or oil into the bladder, lighter), battery position inches (forward positive), in-situ density kg/m3,
+pressure dbar (gauge; else from the depth), m_speed m/s (the glider's own speed estimate, for
+comparison only), heading rad (compass, clockwise from north), roll rad (starboard wing down
+positive), fin rad (the rudder, positive turns to starboard), battery_roll rad (positive puts the
+starboard wing down). Every row must be complete, in plain decimal numbers (harness.validate's one
+parser).
 
 From Slocum files the same signals are m_depth, m_pitch, the pump's volume (m_ballast_pumped for
-the shallow glider's piston, m_de_oil_vol for the deep glider's oil pump), m_battpos and m_speed,
-and the CTD's sci_water_cond, sci_water_temp and sci_water_pressure (ebd) give the in-situ density
-through TEOS-10 (gsw); the samples dbdreader reports without a value are dropped, the CTD's zeros
-(sensor off at the surface) too. What a recording lacks and the replay assumes instead (a battery
-held, uniform water) is in Recording.notes, one line each.
+the shallow glider's piston, m_de_oil_vol for the deep glider's oil pump), m_battpos, m_speed,
+m_heading, m_roll, m_fin and m_battroll (the signs of Slocum's set_heading behaviour: c_fin > 0 turns to
+starboard, c_battroll > 0 puts the starboard wing down, c_roll > 0 banks right), and the CTD's
+sci_water_cond, sci_water_temp and sci_water_pressure (ebd) give the in-situ density through TEOS-10
+(gsw); the samples dbdreader reports without a value are dropped, the CTD's zeros (sensor off at the
+surface) too. The glider's own navigation comes with them (Navigation): its dead reckoning m_lat,
+m_lon, its GPS fixes m_gps_lat, m_gps_lon and the depth-averaged current it estimated at each
+surfacing, m_water_vx (east) and m_water_vy (north), in metres north and east of its first fix. What a
+recording lacks and the replay assumes instead (a battery held, uniform water, the rudder amidships) is
+in Recording.notes, one line each.
 """
 
 import contextlib
@@ -20,13 +28,13 @@ import glob
 import io
 import math
 import os
-import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
 
 from .errors import HarnessError, UsageError
+from .validate import parse_number
 
 INCH = 0.0254   # m
 CC = 1e-6       # m3
@@ -35,17 +43,61 @@ MAX_GAP = 300.0  # s: a longer gap in a recording is refused (nothing to fly the
 MIN_SAMPLES = 20
 MAX_VERTICAL_SPEED = 1.5  # m/s: no buoyancy glider descends or climbs this fast on its glides
 CSV_REQUIRED = ("time", "depth", "pitch", "ballast_pumped")
-CSV_OPTIONAL = ("battery_position", "density", "pressure", "m_speed")
+CSV_OPTIONAL = ("battery_position", "density", "pressure", "m_speed", "heading", "roll", "fin", "battery_roll")
 # Slocum sensors and the units their sensor lists must give them
 SLOCUM_REQUIRED = {"m_depth": "m", "m_pitch": "rad"}
 SLOCUM_PUMPS = {"m_ballast_pumped": "cc", "m_de_oil_vol": "cc"}  # shallow piston, deep oil pump
 SLOCUM_OPTIONAL = {"m_battpos": "in", "m_speed": "m/s"}
+# the attitude and steering: the Recording's field, the Slocum sensor, the CSV column, the largest value in rad
+# (beyond it the unit is degrees)
+ANGLES = (("heading", "m_heading", "heading", 2 * math.pi + 0.01),
+          ("roll", "m_roll", "roll", math.pi / 2 + 0.01),
+          ("fin", "m_fin", "fin", 1.0),
+          ("battery_roll", "m_battroll", "battery_roll", math.pi + 0.01))
 CTD = ("sci_water_cond", "sci_water_temp", "sci_water_pressure")
-PLAIN_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
 
 
 class RecordingError(HarnessError, ValueError):
     """A recording that cannot be replayed; the message names the file and the problem."""
+
+
+# WGS 84: the local flat frame of a recording's navigation, north and east of its first fix
+WGS84_A = 6378137.0
+WGS84_E2 = 6.69437999014e-3
+
+
+def north_east(lat, lon, lat0, lon0):
+    """Metres north and east of (lat0, lon0) (degrees) in the local tangent plane there: the meridian's and
+    the prime vertical's radii of curvature (WGS 84), exact to a part in 1e4 over the few km of a segment."""
+    phi = math.radians(lat0)
+    w = 1.0 - WGS84_E2 * math.sin(phi) ** 2
+    meridian = WGS84_A * (1.0 - WGS84_E2) / w ** 1.5
+    prime = WGS84_A / math.sqrt(w)
+    dlon = (np.asarray(lon, dtype=float) - lon0 + 180.0) % 360.0 - 180.0
+    return (meridian * np.radians(np.asarray(lat, dtype=float) - lat0), prime * math.cos(phi) * np.radians(dlon))
+
+
+@dataclass
+class Navigation:
+    """What the glider knew of where it was, in metres north and east of its first GPS fix (origin, lat/lon),
+    times in s since the recording's first sample: its dead reckoning (m_lat, m_lon), its GPS fixes
+    (m_gps_lat, m_gps_lon) and the depth-averaged currents it estimated on surfacing (m_water_vx east,
+    m_water_vy north, m/s; each at the time it was estimated, zeros before its first estimate dropped)."""
+    origin: tuple
+    dead_reckoning: np.ndarray  # (time, north, east) rows
+    fixes: np.ndarray           # (time, north, east) rows
+    currents: np.ndarray        # (time, north, east) rows, m/s
+
+    def dives(self, depth_time, depth):
+        """[(the last fix before a dive, the first fix after it)] as row indices into fixes: the segments the
+        glider dead-reckoned from one fix to the next (a dive: deeper than 2 m between them)."""
+        out = []
+        t = self.fixes[:, 0]
+        for k in range(len(t) - 1):
+            between = (depth_time > t[k]) & (depth_time < t[k + 1])
+            if between.any() and np.max(depth[between]) > 2.0:
+                out.append((k, k + 1))
+        return out
 
 
 @dataclass
@@ -62,6 +114,11 @@ class Recording:
     battery_recorded: bool = True
     vehicle: str = None           # the glider's name in the dbd headers (None for a CSV)
     notes: list = field(default_factory=list)  # what the recording lacks and what is assumed, one line each
+    heading: np.ndarray = None    # rad, compass (clockwise from north) in [0, 2 pi), or None
+    roll: np.ndarray = None       # rad, starboard wing down positive, or None
+    fin: np.ndarray = None        # rad, the rudder (m_fin), positive turns to starboard, or None
+    battery_roll: np.ndarray = None  # rad, the battery turned about the long axis, positive starboard down, or None
+    navigation: Navigation = None  # the glider's own dead reckoning, fixes and current estimates, or None
 
     def depth_rate(self):
         """m/s, down positive: central differences of the recorded depth."""
@@ -74,6 +131,14 @@ class Recording:
 
     def window(self, start, stop):
         return (self.time >= start) & (self.time <= stop)
+
+    def part(self, keep, source=None):
+        """The recording's samples where keep is true (every per-sample series sliced alike; the navigation as it
+        is, on the same clock)."""
+        n = len(self.time)
+        sliced = {f.name: getattr(self, f.name)[keep] for f in fields(self)
+                  if isinstance(getattr(self, f.name), np.ndarray) and len(getattr(self, f.name)) == n}
+        return replace(self, **sliced, **({"source": source} if source is not None else {}))
 
     @property
     def name(self):
@@ -137,27 +202,57 @@ def read_csv(path):
             raise RecordingError(f"{path}: row {number} has {len(cells)} values but the header names {len(header)} "
                                  f"columns")
         for j, cell in enumerate(cells):
-            if not PLAIN_NUMBER.fullmatch(cell):
+            try:
+                table[k, j] = parse_number(cell)
+            except ValueError:
                 raise RecordingError(f"{path}: row {number} has a value that is not a finite number "
-                                     f"({header[j]} = {cell!r})")
-            table[k, j] = float(cell)
-    bad = ~np.isfinite(table).all(axis=1)
-    if bad.any():  # a plain number beyond the range of a double
-        raise RecordingError(f"{path}: row {rows[int(np.argmax(bad))][0]} has a value that is not a finite number")
+                                     f"({header[j]} = {cell!r})") from None
     col = {name: table[:, header.index(name)] for name in header}
     battery = col.get("battery_position")
     check_units(path, col["pitch"], col["ballast_pumped"], battery, col.get("density"))
+    angles = {field_name: col.get(column) for field_name, _, column, _ in ANGLES}
+    check_angles(path, angles, "column")
     notes = []
+    name = Path(path).name
     if battery is None:
-        notes.append(f"{Path(path).name} has no battery_position column: the battery is held at 0")
+        notes.append(f"{name} has no battery_position column: the battery is held at 0")
     if "density" not in col:
-        notes.append(f"{Path(path).name} has no density column: uniform water of the parameter rho")
+        notes.append(f"{name} has no density column: uniform water of the parameter rho")
+    notes += steering_notes(name, angles, "column", {a[0]: a[2] for a in ANGLES})
     if "m_speed" in col and np.nanmax(np.abs(col["m_speed"])) > 3.0:
         raise RecordingError(f"{path}: m_speed reaches {np.max(np.abs(col['m_speed'])):.3g}: m/s expected")
     pressure = col["pressure"] * DBAR if "pressure" in col else None
     return Recording(path, col["time"] - col["time"][0], col["depth"], col["pitch"], col["ballast_pumped"] * CC,
                      (battery if battery is not None else np.zeros(len(rows))) * INCH, col.get("density"), pressure,
-                     col.get("m_speed"), battery_recorded=battery is not None, notes=notes)
+                     col.get("m_speed"), battery_recorded=battery is not None, notes=notes,
+                     heading=None if angles["heading"] is None else np.mod(angles["heading"], 2 * math.pi), roll=angles["roll"],
+                     fin=angles["fin"], battery_roll=angles["battery_roll"])
+
+
+def check_angles(source, angles, what):
+    """Angles in radians: a heading beyond 2 pi, a roll beyond pi/2, a fin beyond 1 rad (57 deg: a Slocum's
+    stops at 0.45) or a battery roll beyond pi is in degrees."""
+    for field_name, sensor, column, largest in ANGLES:
+        values = angles.get(field_name)
+        if values is not None and len(values) and np.max(np.abs(values)) > largest:
+            label = column if what == "column" else sensor
+            raise RecordingError(f"{source}: {label} reaches {np.max(np.abs(values)):.3g}: radians expected, not "
+                                 f"degrees")
+
+
+def steering_notes(name, angles, what, labels):
+    """What a recording without its steering or attitude records assumes, in one line."""
+    kind = "column" if what == "column" else "record"
+    steering = angles.get("fin") is None and angles.get("battery_roll") is None
+    attitude = [a for a in ("heading", "roll") if angles.get(a) is None]
+    missing = ([labels["fin"]] if steering else []) + [labels[a] for a in attitude]
+    if not missing:
+        return []
+    assumed = (["the rudder is held at 0 (amidships)"] if steering else []) + (
+        [f"the replay starts from {' and '.join(a + ' 0' for a in attitude)} and does not score "
+         f"{'them' if len(attitude) > 1 else 'it'}"] if attitude else [])
+    listed = missing[0] if len(missing) == 1 else ", ".join(missing[:-1]) + " or " + missing[-1]
+    return [f"{name} has no {listed} {kind}{'s' if len(missing) > 1 else ''}: {'; '.join(assumed)}"]
 
 
 def check_units(source, pitch, pumped_cc, battery_inch, density):
@@ -298,6 +393,16 @@ def _read_multidbd(spec, files, dbd):
         speed = np.interp(t, ts, vs)
         nearest = np.abs(ts[np.clip(np.searchsorted(ts, t), 0, len(ts) - 1)] - t)
         speed[nearest > 2 * np.median(np.diff(t))] = np.nan  # only where the glider logged it
+    angles = {}
+    for field_name, sensor, _, _ in ANGLES:
+        if sensor in names and _count(dbd, sensor)[0] >= MIN_SAMPLES:
+            if units.get(sensor, "rad") != "rad":
+                raise RecordingError(f"{spec}: {sensor} is logged in {units[sensor]!r}, not 'rad': the harness reads "
+                                     f"rad")
+            angles[field_name] = _on_time_base(dbd, sensor, t, unwrap=field_name == "heading")
+    _check_angle_damage(spec, files, angles)
+    notes += steering_notes(Path(spec).name, angles, "sensor", {a[0]: a[1] for a in ANGLES})
+    navigation = _navigation(dbd, names, t[0]) if len(t) else None
     density = pressure = None
     if CTD_present(dbd, names):
         try:
@@ -315,7 +420,68 @@ def _read_multidbd(spec, files, dbd):
         raise RecordingError(f"{spec}: the files are damaged: the CTD gives a density of {np.min(density):.6g}.."
                              f"{np.max(density):.6g} kg/m3")
     return Recording(spec, t - t[0] if len(t) else t, depth, pitch, pumped * CC, battery_in * INCH, density,
-                     pressure, speed, battery_recorded=battery, vehicle=gliders[0] if gliders else None, notes=notes)
+                     pressure, speed, battery_recorded=battery, vehicle=gliders[0] if gliders else None, notes=notes,
+                     navigation=navigation, **angles)
+
+
+def _on_time_base(dbd, sensor, t, unwrap=False):
+    """A sensor's samples on the time base t, linear between them (a heading through its unwrapped angle,
+    wrapped again into [0, 2 pi))."""
+    ts, vs = (np.asarray(a, dtype=float) for a in dbd.get(sensor))
+    ok = np.isfinite(ts + vs)
+    ts, vs = ts[ok], vs[ok]
+    if unwrap:
+        return np.mod(np.interp(t, ts, np.unwrap(vs)), 2 * math.pi)
+    return np.interp(t, ts, vs)
+
+
+def _check_angle_damage(spec, files, angles):
+    for field_name, low, high in (("heading", -0.01, 2 * math.pi + 0.01), ("roll", -math.pi, math.pi),
+                                  ("fin", -math.pi / 2, math.pi / 2), ("battery_roll", -math.pi, math.pi)):
+        values = angles.get(field_name)
+        if values is not None and len(values) and not (low <= np.min(values) and np.max(values) <= high):
+            sensor = next(a[1] for a in ANGLES if a[0] == field_name)
+            worst = np.min(values) if np.min(values) < low else np.max(values)
+            cut = _end_tag_missing(files)
+            why = f"; {', '.join(cut)} lacks the end-of-file tag (truncated?)" if cut else ""
+            raise RecordingError(f"{spec}: the file is damaged: {sensor} reaches {worst:.3g} rad, which no glider "
+                                 f"logs{why}")
+
+
+def _positions(dbd, names, lat_name, lon_name):
+    """(time, lat, lon) of the samples where both are logged and are positions (|lat| < 90, |lon| <= 180)."""
+    if lat_name not in names or lon_name not in names:
+        return np.empty((0, 3))
+    try:
+        t, lat, lon = (np.asarray(a, dtype=float) for a in dbd.get_sync(lat_name, lon_name))
+    except Exception:  # dbdreader: no samples of them in these files
+        return np.empty((0, 3))
+    ok = np.isfinite(t + lat + lon) & (np.abs(lat) < 90.0) & (np.abs(lon) <= 180.0)
+    return np.column_stack([t[ok], lat[ok], lon[ok]])
+
+
+def _navigation(dbd, names, t0):
+    """The glider's own navigation (Navigation), times from t0; None without GPS fixes."""
+    fixes = _positions(dbd, names, "m_gps_lat", "m_gps_lon")
+    if not len(fixes):
+        return None
+    lat0, lon0 = float(fixes[0, 1]), float(fixes[0, 2])
+
+    def local(rows):
+        north, east = north_east(rows[:, 1], rows[:, 2], lat0, lon0)
+        return np.column_stack([rows[:, 0] - t0, north, east])
+    # the dead reckoning begins at the first fix: before it m_lat and m_lon hold a stale position
+    reckoned = _positions(dbd, names, "m_lat", "m_lon")
+    reckoned = reckoned[reckoned[:, 0] >= fixes[0, 0]]
+    currents = np.empty((0, 3))
+    if "m_water_vx" in names and "m_water_vy" in names:
+        try:
+            tc, vx, vy = (np.asarray(a, dtype=float) for a in dbd.get_sync("m_water_vx", "m_water_vy"))
+            ok = np.isfinite(tc + vx + vy) & ((vx != 0.0) | (vy != 0.0))  # 0, 0: no estimate yet
+            currents = np.column_stack([tc[ok] - t0, vy[ok], vx[ok]])
+        except Exception:  # no samples in these files
+            pass
+    return Navigation((lat0, lon0), local(reckoned), local(fixes), currents)
 
 
 def CTD_present(dbd, names):
@@ -410,5 +576,9 @@ def write_csv(path, rec):
     if rec.pressure is not None:
         columns.append(rec.pressure / DBAR)
         header.append("pressure")
+    for field_name, _, column, _ in ANGLES:
+        if getattr(rec, field_name) is not None:
+            columns.append(getattr(rec, field_name))
+            header.append(column)
     np.savetxt(Path(path), np.column_stack(columns), delimiter=",", header=",".join(header), comments="",
                fmt="%.17g")

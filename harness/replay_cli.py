@@ -31,8 +31,12 @@ def calibrate_arguments(p):
     add_recording_options(p)
     p.add_argument("--params", type=Path, metavar="FILE", help="start from these parameters (default: the first "
                                                                 "guess from the recordings)")
-    p.add_argument("--fit", help="comma-separated names to fit (default: ballast_density,K_D0,K_alpha,K_M,z_CB_h,"
-                                 "x_CB_h,battery_mass,hull_compressibility; battery_mass only with a battery record)")
+    p.add_argument("--fit", help="comma-separated names to fit (default: ballast_density,K_D0,K_M,z_CB_h,x_CB_h,"
+                                 "battery_mass,hull_compressibility; battery_mass only with a battery record); "
+                                 "lateral names (K_MY_delta, K_MY, K_R, ...) are fitted on the heading rate and roll")
+    p.add_argument("--lateral", action="store_true",
+                   help="after the longitudinal fit, fit the rudder and the lateral coefficients on the heading rate "
+                        "and the roll (default set K_MY_delta,K_MY,fin_offset,K_MR,K_MR_delta,roll_offset)")
     p.add_argument("--train", metavar="T0:T1", help="fit on the samples between these times, s since each "
                                                     "recording's first (default: the whole recording)")
     p.add_argument("--output", type=output_file, help="the parameter file to write: a new file, or one calibrate "
@@ -110,6 +114,7 @@ def read(specs, cache_dir):
 
 def cmd_replay(args):
     from .first_guess import first_guess
+    from .navigation import format_surfacings
     from .replay import format_scores, glider, replay_to_folder
     vehicle = vehicle_of(args)
     user = start_params(args)
@@ -124,8 +129,10 @@ def cmd_replay(args):
         params = glider(user, base=vehicle, source=f"--params {args.params}")
         title = f"--params {args.params.name}"
     check_fmu_bounds(params, fmu, "--params" if user is not None else f"--vehicle {args.vehicle or DEFAULT_VEHICLE}")
-    rows = replay_to_folder(rec, params, args.output, fmu, title)
+    rows, surfaced = replay_to_folder(rec, params, args.output, fmu, title)
     print(format_scores(rows))
+    if surfaced:
+        print(format_surfacings(surfaced))
     print(f"wrote {args.output_target}/replay.csv, rms.csv and replay.png")
     return 0
 
@@ -185,7 +192,7 @@ def cmd_calibrate(args):
         recs = read(args.recordings, args.cache_dir)
         progress("first guess" if user is None else "starting")
         fitted, report = calibrate(recs, fit, train, user, fmu, vehicle=vehicle,
-                                   allow_degenerate=args.allow_degenerate, progress=progress)
+                                   allow_degenerate=args.allow_degenerate, progress=progress, lateral=args.lateral)
         progress(f"writing {output.target}")
         output.commit(with_volume(fitted), fit=report)
     except BaseException:
@@ -196,18 +203,32 @@ def cmd_calibrate(args):
     names = ", ".join(r.name for r in recs)
     if "first_guess" in report:
         print(report["first_guess"])
-    print(f"fitted on {report['samples']} samples of {names} in {report['flights']} flights: depth rate RMS "
-          f"{100 * report['depth_rate_rms']:.2f} cm/s, pitch RMS {math.degrees(report['pitch_rms']):.2f} deg (start "
-          f"{100 * report['start_depth_rate_rms']:.2f} cm/s, {math.degrees(report['start_pitch_rms']):.2f} deg; "
-          f"Jacobian condition {report['jacobian_condition']:.3g})")
+    print_stage(report, f"fitted on {report['samples']} samples of {names} in {report['flights']} flights")
+    if "lateral" in report:
+        print_stage(report["lateral"], "then the lateral fit")
+    print(f"wrote {output.target}")
+    return 0
+
+
+def print_stage(report, what):
+    """One fit's line (its RMS before and after, the Jacobian's condition) and a line per fitted parameter."""
+    parts = []
+    for name, scale, unit, digits in (("depth_rate_rms", 100.0, "cm/s", 2), ("pitch_rms", 180 / math.pi, "deg", 2),
+                                      ("heading_rate_rms", 180 / math.pi, "deg/s", 3), ("roll_rms", 180 / math.pi, "deg", 2)):
+        if name in report:
+            label = name[:-4].replace("_", " ")
+            parts.append(f"{label} RMS {scale * report[name]:.{digits}f} {unit} (start {scale * report['start_' + name]:.{digits}f})")
+    print(f"{what}: {', '.join(parts)}; Jacobian condition {report['jacobian_condition']:.3g}")
     for name, row in report["fitted"].items():
         error = ("at a bound" if row["at_bound"] else "undetermined" if row["standard_error"] is None
                  else f"+- {row['standard_error']:.3g}")
         print(f"  {name:22s} {row['value']:12.6g}  {error}  (start {row['start']:.6g})")
+    for name, value in report.get("scaled_with_the_rudder", {}).items():
+        print(f"  {name:22s} {value:12.6g}  scaled with K_MY_delta (one rudder)")
+    for name, why in report.get("held", {}).items():
+        print(f"  {name:22s} {why}")
     if "degenerate" in report:
         print(f"  degenerate (kept with --allow-degenerate): {report['degenerate']}")
-    print(f"wrote {output.target}")
-    return 0
 
 
 register(Subcommand("replay", "fly a recorded mission's pump and battery; recorded vs simulated, RMS errors",

@@ -59,8 +59,11 @@ def test_a_replay_is_the_same_through_fmi2_and_fmi3(amadeus):
         finally:
             replayer.close()
     assert set(flown[0]) == set(flown[1]) and len(flown[0]["z"]) == len(amadeus.time)
+    assert np.ptp(flown[0]["heading"]) > 1.0 and np.ptp(flown[0]["rudder_angle"]) > 0.5  # a replay in 3-D
     for name in flown[0]:
-        np.testing.assert_array_equal(flown[0][name], flown[1][name], err_msg=name)
+        for key, values in (flown[0][name].items() if name == "track" else [(name, flown[0][name])]):
+            other = flown[1][name][key] if name == "track" else flown[1][name]
+            np.testing.assert_array_equal(values, other, err_msg=f"{name} {key}")
 
 
 def test_a_calibration_is_the_same_through_fmi2_and_fmi3(amadeus):
@@ -152,7 +155,8 @@ def test_rates_reach_the_fmu(fmu, version):
 def test_a_reset_between_flights_leaves_no_trace(fmu, amadeus, version):
     from harness.replay import glider, inputs
     u = inputs(amadeus, glider())
-    start = dict(x0=0.0, z0=float(amadeus.depth[0]), theta0=float(amadeus.pitch[0]), U0=0.0, W0=0.0, Q0=0.0)
+    start = dict(x0=0.0, z0=float(amadeus.depth[0]), theta0=float(amadeus.pitch[0]), U0=0.0, W0=0.0, Q0=0.0,
+                 rudder_limit=0.5)
     recording = engine.Recording(amadeus.time, u)
     held = engine.Controller(["ballast_mass", "battery_position", "density_offset"], lambda t, o: (2.2, 0.0, 0.0))
     with engine.CoSimulation(BUILDS[version]) as instance:

@@ -31,7 +31,7 @@ def harness(*args, cwd=REPO, **kw):
 def refused(run, status, *words):
     """One line on stderr, the exit status, every word in it, no traceback."""
     assert run.returncode == status, (run.returncode, run.stdout, run.stderr)
-    lines = [line for line in run.stderr.splitlines() if line.strip()]
+    lines = [line for line in run.stderr.splitlines() if line.strip() and not line.startswith("harness: note: ")]
     assert len(lines) == 1 and "Traceback" not in run.stderr, run.stderr
     for word in words:
         assert word in lines[0], lines[0]
@@ -47,17 +47,19 @@ def amadeus(fmu):
 @pytest.fixture(scope="module")
 def short(amadeus):
     """The first 1300 s of the sample recording (two yos), with the pressure taken from the depth."""
-    keep = amadeus.time <= 1300.0
-    return replace(amadeus, source="short", time=amadeus.time[keep], depth=amadeus.depth[keep],
-                   pitch=amadeus.pitch[keep], ballast_pumped=amadeus.ballast_pumped[keep],
-                   battery_position=amadeus.battery_position[keep], density=amadeus.density[keep], pressure=None,
-                   speed=None)
+    return replace(amadeus.part(amadeus.time <= 1300.0, "short"), pressure=None, speed=None)
+
+
+def planar(rec):
+    """The recording without its steering, attitude and navigation: the FMU replays it in the vertical plane."""
+    return replace(rec, fin=None, battery_roll=None, heading=None, roll=None, navigation=None)
 
 
 def synthetic(rec, truth, path=None):
-    """The recording's inputs, with the depth and pitch the FMU flew with the parameters `truth`; the pressure
-    (from the depth) made consistent with the flown depth by flying again, and written through the CSV
-    reader when a path is given."""
+    """The recording's inputs, with the depth and pitch the FMU flew in the plane with the parameters `truth`;
+    the pressure (from the depth) made consistent with the flown depth by flying again, and written through
+    the CSV reader when a path is given."""
+    rec = planar(rec)
     replayer = Replayer()
     try:
         for _ in range(5):
@@ -96,14 +98,21 @@ def test_replay_writes_recorded_and_simulated_series_and_the_rms_table(amadeus, 
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("first guess from ") and "glides" in run.stdout and "cm/s" in run.stdout
     table = np.genfromtxt(out / "replay.csv", delimiter=",", names=True)
-    for name in ("time", "depth_recorded", "depth", "pitch_recorded", "pitch", "x", "speed", "alpha", "m_speed"):
+    for name in ("time", "depth_recorded", "depth", "pitch_recorded", "pitch", "x", "speed", "alpha", "m_speed",
+                 "heading_recorded", "heading", "heading_rate_recorded", "heading_rate", "roll_recorded", "roll",
+                 "north", "east", "rudder_angle", "current_north", "current_east"):
         assert name in table.dtype.names
     assert len(table) == len(amadeus.time) and table["time"][0] == 0
     np.testing.assert_allclose(table["depth_recorded"], amadeus.depth, rtol=1e-9)
     assert table["depth"][0] == table["depth_recorded"][0] and table["pitch"][0] == table["pitch_recorded"][0]
-    assert np.all(np.diff(table["x"]) > -1e-6) and 0.1 < np.median(table["speed"][table["scored"] > 0]) < 0.6
+    assert table["heading"][0] == pytest.approx(table["heading_recorded"][0], abs=1e-12)  # heading0
+    assert table["roll"][0] == pytest.approx(table["roll_recorded"][0], abs=1e-12)  # roll0, less the sensor's offset
+    np.testing.assert_allclose(table["rudder_angle"], amadeus.fin - VEHICLE["fin_offset"], atol=1e-9)
+    assert 0.1 < np.median(table["speed"][table["scored"] > 0]) < 0.6
     rms = (out / "rms.csv").read_text().splitlines()
-    assert rms[0].startswith("glides,samples") and len(rms) == 4
+    assert rms[0].startswith("glides,samples") and rms[0].endswith("heading_rate_rms_rad_per_s,roll_rms_rad")
+    assert len(rms) == 4
+    assert "surfacing at 3740 s" in run.stdout and "the glider's dead reckoning 1620 m" in run.stdout
     assert (out / "replay.png").stat().st_size > 10000
 
 
@@ -190,7 +199,7 @@ def test_the_fit_recovers_gliders_in_the_conditions_users_bring(short, tmp_path,
         assert not synthetic_rec.battery_recorded and "no battery_position column" in synthetic_rec.notes[0]
         assert "battery_mass" not in default_fit([synthetic_rec])
     if condition == "no density":
-        assert synthetic_rec.density is None and "no density column" in synthetic_rec.notes[-1]
+        assert synthetic_rec.density is None and any("no density column" in n for n in synthetic_rec.notes)
     fitted, report = calibrate(synthetic_rec, tuple(truth), vehicle=vehicle)
     errors = relative_errors(fitted, truth)
     assert max(errors.values()) < 1e-3, errors
@@ -212,7 +221,8 @@ def test_one_fit_to_two_recordings_of_one_glider_in_different_water(short):
 # ------------------------------------------------------------------ fits that cannot fool (part 3)
 
 def test_a_fit_on_a_bound_or_with_a_singular_jacobian_is_refused(short, tmp_path):
-    truth = dict(ballast_density=1021.5, K_D0=6.8, z_CB_h=0.0061, x_CB_h=-0.0091)
+    # the point law at the surface, undamped there: the glider this fit's bound was found with
+    truth = dict(ballast_density=1021.5, K_D0=6.8, z_CB_h=0.0061, x_CB_h=-0.0091, hull_length=0.0, K_Q_linear=0.0)
     rec = replace(synthetic(short, truth), battery_position=np.zeros_like(short.time), battery_recorded=False)
     # a start 2.5 kg/m3 too light with only the drag to fit: the drag runs to its bound
     with pytest.raises(CalibrationError, match=r"the data do not determine K_D0: K_D0 ended on a bound"):
@@ -225,7 +235,7 @@ def test_a_fit_on_a_bound_or_with_a_singular_jacobian_is_refused(short, tmp_path
 
 
 def test_a_recording_where_nothing_moves_is_refused(amadeus, tmp_path):
-    still = replace(amadeus, ballast_pumped=np.full_like(amadeus.time, 1e-6),
+    still = replace(planar(amadeus), ballast_pumped=np.full_like(amadeus.time, 1e-6),
                     battery_position=np.zeros_like(amadeus.time))
     path = tmp_path / "still.csv"
     write_csv(path, still)
@@ -412,7 +422,9 @@ def test_recordings_as_they_come(amadeus, tmp_path):
     assert run.returncode == 0, run.stderr
     notes = [line for line in run.stderr.splitlines() if line.strip()]
     assert notes == ["harness: note: recording.csv has no battery_position column: the battery is held at 0",
-                     "harness: note: recording.csv has no density column: uniform water of the parameter rho"]
+                     "harness: note: recording.csv has no density column: uniform water of the parameter rho",
+                     "harness: note: recording.csv has no fin, heading or roll columns: the rudder is held at 0 "
+                     "(amidships); the replay starts from heading 0 and roll 0 and does not score them"]
     table = np.genfromtxt(tmp_path / "r" / "replay.csv", delimiter=",", names=True)
     assert np.all(table["battery_position"] == 0) and "m_speed" not in table.dtype.names
     # a folder with glob brackets in its name, given as the plain path it is
