@@ -19,6 +19,12 @@ recordings determine: DEFAULT_FIT less the battery's mass where no battery moves
 time, the worst determined of the OPTIONAL parameters while the fit is degenerate (each held at its
 start, the report saying why); a degenerate fit of the first guess's own parameters is refused.
 
+The longitudinal fit flies the recordings in the vertical plane (Recording.in_the_plane: the rudder
+amidships, level, no current), the 2-D model's flight: the depth rate and the pitch are the plane's, and
+lateral coefficients it does not fit cannot bend it (a start whose rudder turns the glider at 20 deg/s
+otherwise drags the drag and the trim with it). The 3-D replay with the lateral fit then flies the glides
+of amadeus-2014-204-05-000 0.09 cm/s and 0.07 deg RMS off its flight in the plane (bench/validate_3d.py).
+
 The heading and the roll (on request: lateral): after the longitudinal fit, the rudder's and the lateral
 coefficients are fitted on the heading rate (per 0.1 deg/s: 31 s smoothing of the unwrapped heading,
 replay.heading_rate, the same for the flight) and roll (per degree) errors of the same glides, with the
@@ -201,7 +207,7 @@ def calibrate(recs, fit=None, train=None, params=None, fmu=None, max_flights=MAX
     try:
         fitted, report = start, None
         if longitudinal:
-            fitted, report = _stage(recs, masks, longitudinal, start, replayer, flights, max_flights, progress,
+            fitted, report = _stage([r.in_the_plane() for r in recs], masks, longitudinal, start, replayer, flights, max_flights, progress,
                                     LONGITUDINAL_STAGE, chosen, allow_degenerate)
         if sideways:
             fitted, side = _stage(recs, masks, sideways, fitted, replayer, flights, max_flights, progress,

@@ -140,6 +140,11 @@ class Recording:
                   if isinstance(getattr(self, f.name), np.ndarray) and len(getattr(self, f.name)) == n}
         return replace(self, **sliced, **({"source": source} if source is not None else {}))
 
+    def in_the_plane(self):
+        """The recording without its steering, attitude and navigation: the FMU flies it in the vertical plane
+        (the rudder amidships, level, no current), the 2-D model's flight."""
+        return replace(self, fin=None, battery_roll=None, heading=None, roll=None, navigation=None)
+
     @property
     def name(self):
         return Path(str(self.source)).name

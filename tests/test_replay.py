@@ -50,16 +50,11 @@ def short(amadeus):
     return replace(amadeus.part(amadeus.time <= 1300.0, "short"), pressure=None, speed=None)
 
 
-def planar(rec):
-    """The recording without its steering, attitude and navigation: the FMU replays it in the vertical plane."""
-    return replace(rec, fin=None, battery_roll=None, heading=None, roll=None, navigation=None)
-
-
 def synthetic(rec, truth, path=None):
     """The recording's inputs, with the depth and pitch the FMU flew in the plane with the parameters `truth`;
     the pressure (from the depth) made consistent with the flown depth by flying again, and written through
     the CSV reader when a path is given."""
-    rec = planar(rec)
+    rec = rec.in_the_plane()
     replayer = Replayer()
     try:
         for _ in range(5):
@@ -235,7 +230,7 @@ def test_a_fit_on_a_bound_or_with_a_singular_jacobian_is_refused(short, tmp_path
 
 
 def test_a_recording_where_nothing_moves_is_refused(amadeus, tmp_path):
-    still = replace(planar(amadeus), ballast_pumped=np.full_like(amadeus.time, 1e-6),
+    still = replace(amadeus.in_the_plane(), ballast_pumped=np.full_like(amadeus.time, 1e-6),
                     battery_position=np.zeros_like(amadeus.time))
     path = tmp_path / "still.csv"
     write_csv(path, still)
@@ -605,3 +600,111 @@ def test_sweep_takes_its_base_parameters_from_a_file(tmp_path):
         assert "1 missions, 0 failed" in run.stdout
         tables.append((out / "sweep.csv").read_text().splitlines())
     assert tables[0][0] == tables[1][0] and tables[0][1] != tables[1][1]  # same sample, another K_D: other figures
+
+
+# ------------------------------------------------------------------ three dimensions (issue 16 item 5, issue 17)
+
+def synthetic_3d(rec, truth):
+    """The recording's pump, battery and fin (its heading and roll only as the start), with the depth, pitch,
+    heading and roll the FMU flew with the parameters `truth` (the roll as a sensor reading roll_offset when
+    level would record it); the pressure consistent with the flown depth by flying again."""
+    rec = replace(rec, navigation=None, battery_roll=None)
+    replayer = Replayer()
+    try:
+        for _ in range(5):
+            flown = replayer.fly(rec, glider(truth))
+            rec = replace(rec, source="synthetic", depth=flown["z"], pitch=flown["theta"], pressure=None,
+                          heading=np.mod(flown["heading"], 2 * math.pi), roll=flown["roll"] + truth["roll_offset"])
+    finally:
+        replayer.close()
+    return rec
+
+
+def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_flew(short):
+    """The recorded fin schedule flown with known lateral coefficients, fin offset and attitude-sensor offset:
+    calibrate's default lateral set, from the vehicle's values, finds them again (K_delta follows K_MY_delta
+    as one rudder does)."""
+    from harness.calibrate import DEFAULT_LATERAL
+    start = glider()
+    truth = dict(start, K_MY_delta=1.05, K_MY=42.0, fin_offset=0.02, K_MR=7.5, K_MR_delta=-0.45, roll_offset=0.04)
+    truth["K_delta"] = start["K_delta"] * truth["K_MY_delta"] / start["K_MY_delta"]
+    rec = synthetic_3d(short, truth)
+    rate = np.degrees(np.gradient(np.unwrap(rec.heading), rec.time))
+    assert np.ptp(rate[rec.glides()]) > 1.0 and np.ptp(np.degrees(rec.roll)) > 2.0  # it turns and rolls
+    fitted, report = calibrate(rec, DEFAULT_LATERAL, params=start)
+    names = set(DEFAULT_LATERAL) | {"K_delta"}
+    errors = {n: abs(fitted[n] - truth[n]) / max(abs(truth[n]), 0.01) for n in names}
+    assert max(errors.values()) < 1e-3, errors
+    assert report["heading_rate_rms"] < 1e-3 * report["start_heading_rate_rms"]
+    assert report["longitudinal"].startswith("held at the start")
+    assert all(fitted[n] == start[n] for n in ("K_D0", "ballast_density", "z_CB_h", "K_R"))
+
+
+def test_a_lateral_fit_the_data_cannot_determine_is_refused(short):
+    """The roll's offset and the rudder's roll moment on a recording whose fin never moves: a singular
+    Jacobian, refused as the longitudinal fit refuses one."""
+    held_fin = replace(short, fin=np.full_like(short.time, 0.03), navigation=None)
+    with pytest.raises(CalibrationError, match=r"the lateral fit: .*(determine|singular)"):
+        calibrate(held_fin, ("fin_offset", "K_MY_delta"), params=glider())
+
+
+def test_a_recording_without_a_fin_replays_with_the_rudder_at_0_and_says_so_in_one_line(amadeus, tmp_path):
+    path = tmp_path / "no-fin.csv"
+    write_csv(path, replace(amadeus.part(amadeus.time <= 1300.0), fin=None, battery_roll=None, navigation=None))
+    rec = load_recording(path)
+    assert rec.fin is None and rec.heading is not None and rec.roll is not None
+    assert rec.notes == ["no-fin.csv has no fin column: the rudder is held at 0 (amidships)"]
+    run = harness("replay", path, "--output-dir", tmp_path / "r")
+    assert run.returncode == 0, run.stderr
+    notes = [line for line in run.stderr.splitlines() if line.strip()]
+    assert notes == ["harness: note: no-fin.csv has no fin column: the rudder is held at 0 (amidships)"]
+    table = np.genfromtxt(tmp_path / "r" / "replay.csv", delimiter=",", names=True)
+    assert "rudder_angle" not in table.dtype.names and "heading_recorded" in table.dtype.names
+    assert table["heading"][0] == pytest.approx(table["heading_recorded"][0], abs=1e-12)
+
+
+def test_local_north_and_east_of_a_fix():
+    """WGS 84's meridian and parallel at 45 deg against the textbook series for a degree of each (111131.78 m
+    and 78846.0 m per degree there), and the wrap at the antimeridian."""
+    from harness.recordings import north_east
+    north, east = north_east(45.01, 0.01, 45.0, 0.0)
+    assert float(north) == pytest.approx(1111.3178, rel=2e-5) and float(east) == pytest.approx(788.460, rel=2e-5)
+    north, east = north_east(45.0, -179.995, 45.0, 179.995)
+    assert float(north) == 0.0 and float(east) == pytest.approx(788.460, rel=2e-5)
+
+
+def test_the_surfacing_positions_on_a_constructed_segment():
+    """One dive between two fixes: the glider reckons (90, 40), the fix is (100, 50), the FMU flies (80, 60)
+    through the water in 1000 s and the current estimated at the fix is (0.01, 0.02) m/s, so that over ground
+    it reaches (90, 80): the three distances are those of the plane geometry, and the track is put at the
+    fix the dive starts from."""
+    from harness.navigation import format_surfacings, surfacings, track
+    from harness.recordings import Navigation, Recording
+    from harness.replay import segment_currents
+    t = np.arange(0.0, 1201.0, 10.0)
+    depth = np.where((t > 100) & (t < 1100), 20.0 * np.sin(np.pi * (t - 100) / 1000) ** 2 + 0.5, 0.5)
+    nav = Navigation((45.0, 7.0), dead_reckoning=np.array([[100.0, 5.0, -3.0], [1090.0, 95.0, 37.0]]),
+                     fixes=np.array([[100.0, 5.0, -3.0], [1100.0, 105.0, 47.0]]),
+                     currents=np.array([[1100.0, 0.01, 0.02]]))
+    zeros = np.zeros_like(t)
+    rec = Recording("constructed", t, depth, zeros, zeros, zeros, navigation=nav)
+    assert nav.dives(rec.time, rec.depth) == [(0, 1)]
+    current_north, current_east = segment_currents(rec)
+    assert np.all(current_north == 0.01) and np.all(current_east == 0.02)
+    s = np.clip((t - 100.0) / 1000.0, 0.0, 1.0)
+    flown = dict(water_north=80.0 * s + 7.0, water_east=60.0 * s - 2.0, current_north=current_north,
+                 current_east=current_east)
+    flown["north"] = flown["water_north"] + current_north * t
+    flown["east"] = flown["water_east"] + current_east * t
+    placed = track(rec, flown)
+    assert placed["water_north"][10] == pytest.approx(5.0) and placed["water_east"][10] == pytest.approx(-3.0)
+    (row,) = surfacings(rec, flown)
+    assert row["underwater"] == 1000.0 and row["fix"] == [105.0, 47.0]
+    assert row["dead_reckoning"] == [95.0, 37.0] and row["dead_reckoning_error"] == pytest.approx(math.hypot(10, 10))
+    assert row["through_water"] == pytest.approx([85.0, 57.0])
+    assert row["through_water_error"] == pytest.approx(math.hypot(20, 10))
+    assert row["over_ground"] == pytest.approx([95.0, 77.0])
+    assert row["over_ground_error"] == pytest.approx(math.hypot(10, 30))
+    assert format_surfacings([row]) == ("surfacing at 1100 s after 1000 s: from the GPS fix, the glider's dead "
+                                        "reckoning 14 m, the FMU without current 22 m, the FMU with the glider's "
+                                        "current estimate 32 m (current +0.010 N, +0.020 E m/s)")
