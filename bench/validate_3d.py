@@ -1,0 +1,143 @@
+"""The FMU in three dimensions against a real Slocum: heading, roll and the track (issue 16's and 17's targets).
+
+On amadeus-2014-204-05-000 (the README's sample recording, the shallow Slocum):
+
+- the 2-D model: the recording without its fin, heading, roll and navigation (the FMU stays in its plane),
+  first replay (the vehicle and the first guess from the whole recording, every glide) and calibrated on
+  the first TRAIN s (the default fit set), predicting the glides after it;
+- the 3-D model: the recording as it is (the fin less fin_offset, the heading and roll as the start), first
+  replay the same way, and calibrated on the same TRAIN s (calibrate --lateral: the default longitudinal
+  set, then DEFAULT_LATERAL), predicting the glides after it. The lateral fit starts from the FMU's own
+  lateral defaults (K_MY, K_MR, K_MY_delta, K_MR_delta, K_delta; fin_offset and roll_offset 0), not from the
+  vehicle file's fitted values, with K_R at the vehicle file's 0 (docs/real-gliders.md says why);
+- the references for the heading rate on the scored glides: the recorded rate's RMS about its mean, and
+  what a rate proportional to the fin leaves (rate = a (m_fin - b), a and b by least squares on the
+  training glides, and, the best such a model can do, on the scored glides themselves);
+- the surfacings: each segment's GPS fix against the glider's dead reckoning, the calibrated FMU without
+  current and with the glider's own current estimate (m_water_vx/vy), the heading held to the record
+  (harness.navigation).
+
+Usage: python3 bench/validate_3d.py [--train SECONDS] [--output FILE.json]
+Rates are 31 s smoothing of the unwrapped heading (harness.replay.heading_rate), as the targets say.
+"""
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from harness.calibrate import DEFAULT_LATERAL, calibrate, training_masks  # noqa: E402
+from harness.first_guess import first_guess  # noqa: E402
+from harness.fmu import parameter_defaults  # noqa: E402
+from harness.navigation import format_surfacings, surfacings  # noqa: E402
+from harness.recordings import load_recording  # noqa: E402
+from harness.replay import Replayer, glider, heading_rate, rms, scores  # noqa: E402
+from harness.vehicles import load_vehicle  # noqa: E402
+
+RECORDING = REPO / "recordings" / "amadeus-2014-204-05-000.[de]bd"
+VEHICLE = "shallow-slocum"
+# the lateral fit's start: the FMU's defaults for these (modelDescription.xml), the offsets 0
+FMU_DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "K_MR", "K_MR_delta", "K_delta")
+
+
+def fly(rec, params, **kw):
+    replayer = Replayer()
+    try:
+        return replayer.fly(rec, params, **kw)
+    finally:
+        replayer.close()
+
+
+def glides_row(rec, flown, mask=None):
+    r = scores(rec, flown, mask)[-1]
+    return dict(samples=r["samples"], depth_rate_cm_s=100 * r["depth_rate_rms"], pitch_deg=math.degrees(r["pitch_rms"]),
+                heading_rate_deg_s=math.degrees(r["heading_rate_rms"]), roll_deg=math.degrees(r["roll_rms"]))
+
+
+def fin_proportional(rec, train_mask, scored):
+    """Heading rate = a (fin - b): the RMS it leaves on the scored glides, fitted on the training glides and on the
+    scored ones themselves (deg/s)."""
+    rate = heading_rate(rec.time, rec.heading)
+    out = {}
+    for label, where in (("fitted on the training glides", train_mask), ("fitted on the scored glides", scored)):
+        A = np.column_stack([rec.fin[where], np.ones(int(where.sum()))])
+        coef, *_ = np.linalg.lstsq(A, rate[where], rcond=None)
+        predicted = coef[0] * rec.fin[scored] + coef[1]
+        out[label] = math.degrees(rms(predicted - rate[scored]))
+    return out
+
+
+def fmu_defaults(names):
+    defaults = parameter_defaults()
+    return {n: defaults[n] for n in names}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--train", type=float, default=2000.0, help="calibrate on 0..TRAIN s (default 2000)")
+    parser.add_argument("--output", type=Path, default=REPO / "out" / "validation-3d.json")
+    args = parser.parse_args(argv)
+    rec = load_recording(RECORDING)
+    vehicle = glider(base=load_vehicle(VEHICLE))
+    train = (0.0, args.train)
+    train_mask = rec.glides() & rec.window(*train)
+    scored = rec.glides() & ~rec.window(*train)
+    result = dict(recording=rec.name, vehicle=VEHICLE, train=list(train), notes=rec.notes)
+
+    first = dict(vehicle, **first_guess([rec], vehicle)[0])
+    flat = rec.in_the_plane()
+    result["2-D first replay (all glides)"] = glides_row(flat, fly(flat, first))
+    started = time.perf_counter()
+    params2, _ = calibrate(flat, train=train, vehicle=vehicle)
+    result["2-D calibrated, predicting"] = dict(glides_row(flat, fly(flat, params2), ~rec.window(*train)),
+                                                seconds=time.perf_counter() - started)
+    print("2-D:", result["2-D first replay (all glides)"], result["2-D calibrated, predicting"], flush=True)
+
+    result["3-D first replay with the vehicle file (all glides)"] = glides_row(rec, fly(rec, first))
+    start = dict(first, **fmu_defaults(FMU_DEFAULT_LATERAL), fin_offset=0.0, roll_offset=0.0)
+    result["3-D first replay with the FMU's lateral defaults (all glides)"] = glides_row(rec, fly(rec, start))
+    masks = training_masks([rec], train)
+    start.update(first_guess([rec], vehicle, masks)[0])
+    started = time.perf_counter()
+    params3, report = calibrate(rec, train=train, params=start, vehicle=vehicle, lateral=True)
+    flown = fly(rec, params3)
+    result["3-D calibrated, predicting"] = dict(glides_row(rec, flown, ~rec.window(*train)),
+                                                seconds=time.perf_counter() - started, flights=report["flights"])
+    result["3-D calibrated, on the training glides"] = glides_row(rec, flown, rec.window(*train))
+    in_plane = fly(flat, params3)
+    glides = rec.glides()
+    result["3-D minus 2-D flight, the same parameters, all glides"] = dict(
+        depth_rate_cm_s=100 * rms(flown["depth_rate"][glides] - in_plane["depth_rate"][glides]),
+        pitch_deg=math.degrees(rms(flown["theta"][glides] - in_plane["theta"][glides])))
+    result["lateral fit"] = {k: v for k, v in report["lateral"].items() if k in ("fitted", "held", "jacobian_condition",
+                                                                                  "scaled_with_the_rudder")}
+    result["longitudinal fit"] = {k: v["value"] for k, v in report["fitted"].items()}
+    recorded = heading_rate(rec.time, rec.heading)[scored]
+    result["recorded heading rate about its mean (deg/s)"] = math.degrees(rms(recorded - recorded.mean()))
+    result["a rate proportional to the fin (deg/s)"] = fin_proportional(rec, train_mask, scored)
+    print("3-D:", result["3-D calibrated, predicting"], flush=True)
+
+    held = fly(rec, params3, hold_heading=True)
+    rows = surfacings(rec, held)
+    result["surfacings (heading held, calibrated)"] = rows
+    result["surfacings (fin as recorded, calibrated)"] = surfacings(rec, flown)
+    result["lateral defaults"] = list(DEFAULT_LATERAL)
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(json.dumps(result, indent=2, default=float) + "\n")
+    for key, value in result.items():
+        if not key.startswith("surfacings"):
+            print(f"{key}: {value}")
+    print("the heading held to the record:\n" + format_surfacings(rows))
+    print("the fin as recorded:\n" + format_surfacings(result["surfacings (fin as recorded, calibrated)"]))
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()
