@@ -55,6 +55,7 @@ BATTERY_PARAMETERS = ("battery_mass", "battery_x")
 DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset")
 LATERAL_OPTIONAL = ("K_MR", "K_MY", "K_MR_delta")
 ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_P", "K_P_linear", "roll_offset")
+RUDDER_PARAMETERS = ("K_MY_delta", "K_delta", "K_MR_delta", "fin_offset")  # seen only through a recorded fin
 # Fitting the first scales the others by the same factor: the rudder's side force and roll moment are its lift
 # at its arm and height, which the yaw moment's fit does not change (unless they are fitted themselves).
 RUDDER = {"K_MY_delta": ("K_delta", "K_MR_delta")}
@@ -227,8 +228,10 @@ def calibrate(recs, fit=None, train=None, params=None, fmu=None, max_flights=MAX
 
 
 def default_lateral(recs):
-    """DEFAULT_LATERAL less the roll's parameters where a recording has no roll record."""
-    return tuple(n for n in DEFAULT_LATERAL if n not in ROLL_PARAMETERS or all(r.roll is not None for r in recs))
+    """DEFAULT_LATERAL less the roll's parameters where a recording has no roll record, and less the rudder's
+    where one has no fin record (a glider that steers by rolling its battery)."""
+    return tuple(n for n in DEFAULT_LATERAL if (n not in ROLL_PARAMETERS or all(r.roll is not None for r in recs))
+                 and (n not in RUDDER_PARAMETERS or all(r.fin is not None for r in recs)))
 
 
 def check_lateral_recordings(recs, names):
@@ -239,6 +242,9 @@ def check_lateral_recordings(recs, names):
         roll = [n for n in names if n in ROLL_PARAMETERS]
         if roll and rec.roll is None:
             raise CalibrationError(f"{rec.name} has no roll record: {', '.join(roll)} cannot be fitted")
+        rudder = [n for n in names if n in RUDDER_PARAMETERS]
+        if rudder and rec.fin is None:
+            raise CalibrationError(f"{rec.name} has no fin record: {', '.join(rudder)} cannot be fitted")
 
 
 def _stage(recs, masks, fit, start, replayer, flights, max_flights, progress, stage, chosen, allow_degenerate):

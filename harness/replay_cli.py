@@ -59,13 +59,16 @@ def add_recording_options(p):
     add_fmu_options(p, "the FMU to replay through")
 
 
-REPLAY_DESCRIPTION = ("Fly the FMU through a recorded Slocum mission (its pumped volume, battery position and "
-                      "in-situ density) from the recorded start; write replay.csv, replay.png and rms.csv (depth "
-                      "rate and pitch over the glides: depth between 15 % and 85 % of the recording's range). "
+REPLAY_DESCRIPTION = ("Fly the FMU through a recorded Slocum mission (its pumped volume, battery position, fin, "
+                      "battery roll and in-situ density) from the recorded start, depth, pitch, heading and roll; "
+                      "write replay.csv, replay.png (with the map of the track) and rms.csv (depth rate, pitch, "
+                      "heading rate and roll over the glides: depth between 15 % and 85 % of the recording's "
+                      "range); print each surfacing's distance from its GPS fix. "
                       "Without --params the glider is the vehicle's, ballasted, drag and trim guessed from the "
                       "recording's steady glides.")
 CALIBRATE_DESCRIPTION = ("Fit parameters to the depth rate and pitch of recordings' glides with "
-                         "scipy.optimize.least_squares, from the first guess, and write a parameter file that fly, "
+                         "scipy.optimize.least_squares, from the first guess (--lateral: then the rudder and "
+                         "lateral coefficients to the heading rate and roll), and write a parameter file that fly, "
                          "replay, trim and sweep take with --params. A fit that ends on a bound, with an "
                          "ill-conditioned Jacobian or no better than its start is refused (exit 1).")
 
@@ -231,7 +234,7 @@ def print_stage(report, what):
         print(f"  degenerate (kept with --allow-degenerate): {report['degenerate']}")
 
 
-register(Subcommand("replay", "fly a recorded mission's pump and battery; recorded vs simulated, RMS errors",
+register(Subcommand("replay", "fly a recorded mission's pump, battery and fin; recorded vs simulated, RMS errors",
                     replay_arguments, cmd_replay, output=lambda args: REPO / "out" / "replay",
                     description=REPLAY_DESCRIPTION))
 register(Subcommand("calibrate", "fit parameters to recordings' depth rate and pitch (least squares)",

@@ -648,6 +648,20 @@ def test_a_lateral_fit_the_data_cannot_determine_is_refused(short):
         calibrate(held_fin, ("fin_offset", "K_MY_delta"), params=glider())
 
 
+def test_the_default_lateral_set_is_what_the_recording_steers_and_records(short):
+    """A glider that rolls its battery and records no fin gets no rudder in its default lateral set, one
+    without a roll record no roll parameters; naming them is refused in one line, before any flight."""
+    from harness.calibrate import default_lateral
+    assert default_lateral([short]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset")
+    rolled = replace(short, fin=None, battery_roll=np.zeros_like(short.time))
+    assert default_lateral([rolled]) == ("K_MY", "K_MR", "roll_offset")
+    assert default_lateral([replace(short, roll=None)]) == ("K_MY_delta", "K_MY", "fin_offset")
+    with pytest.raises(CalibrationError, match=r"^short has no fin record: K_MY_delta, fin_offset cannot be fitted$"):
+        calibrate(rolled, ("K_MY_delta", "fin_offset", "K_MY"), params=glider())
+    with pytest.raises(CalibrationError, match=r"^short has no heading record: the lateral fit \(K_MY\) needs"):
+        calibrate(replace(short, heading=None), ("K_MY",), params=glider())
+
+
 def test_a_recording_without_a_fin_replays_with_the_rudder_at_0_and_says_so_in_one_line(amadeus, tmp_path):
     path = tmp_path / "no-fin.csv"
     write_csv(path, replace(amadeus.part(amadeus.time <= 1300.0), fin=None, battery_roll=None, navigation=None))
