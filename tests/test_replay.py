@@ -31,7 +31,7 @@ def harness(*args, cwd=REPO, **kw):
 def refused(run, status, *words):
     """One line on stderr, the exit status, every word in it, no traceback."""
     assert run.returncode == status, (run.returncode, run.stdout, run.stderr)
-    lines = [line for line in run.stderr.splitlines() if line.strip()]
+    lines = [line for line in run.stderr.splitlines() if line.strip() and not line.startswith("harness: note: ")]
     assert len(lines) == 1 and "Traceback" not in run.stderr, run.stderr
     for word in words:
         assert word in lines[0], lines[0]
@@ -47,17 +47,14 @@ def amadeus(fmu):
 @pytest.fixture(scope="module")
 def short(amadeus):
     """The first 1300 s of the sample recording (two yos), with the pressure taken from the depth."""
-    keep = amadeus.time <= 1300.0
-    return replace(amadeus, source="short", time=amadeus.time[keep], depth=amadeus.depth[keep],
-                   pitch=amadeus.pitch[keep], ballast_pumped=amadeus.ballast_pumped[keep],
-                   battery_position=amadeus.battery_position[keep], density=amadeus.density[keep], pressure=None,
-                   speed=None)
+    return replace(amadeus.part(amadeus.time <= 1300.0, "short"), pressure=None, speed=None)
 
 
 def synthetic(rec, truth, path=None):
-    """The recording's inputs, with the depth and pitch the FMU flew with the parameters `truth`; the pressure
-    (from the depth) made consistent with the flown depth by flying again, and written through the CSV
-    reader when a path is given."""
+    """The recording's inputs, with the depth and pitch the FMU flew in the plane with the parameters `truth`;
+    the pressure (from the depth) made consistent with the flown depth by flying again, and written through
+    the CSV reader when a path is given."""
+    rec = rec.in_the_plane()
     replayer = Replayer()
     try:
         for _ in range(5):
@@ -96,14 +93,21 @@ def test_replay_writes_recorded_and_simulated_series_and_the_rms_table(amadeus, 
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("first guess from ") and "glides" in run.stdout and "cm/s" in run.stdout
     table = np.genfromtxt(out / "replay.csv", delimiter=",", names=True)
-    for name in ("time", "depth_recorded", "depth", "pitch_recorded", "pitch", "x", "speed", "alpha", "m_speed"):
+    for name in ("time", "depth_recorded", "depth", "pitch_recorded", "pitch", "x", "speed", "alpha", "m_speed",
+                 "heading_recorded", "heading", "heading_rate_recorded", "heading_rate", "roll_recorded", "roll",
+                 "north", "east", "rudder_angle", "current_north", "current_east"):
         assert name in table.dtype.names
     assert len(table) == len(amadeus.time) and table["time"][0] == 0
     np.testing.assert_allclose(table["depth_recorded"], amadeus.depth, rtol=1e-9)
     assert table["depth"][0] == table["depth_recorded"][0] and table["pitch"][0] == table["pitch_recorded"][0]
-    assert np.all(np.diff(table["x"]) > -1e-6) and 0.1 < np.median(table["speed"][table["scored"] > 0]) < 0.6
+    assert table["heading"][0] == pytest.approx(table["heading_recorded"][0], abs=1e-12)  # heading0
+    assert table["roll"][0] == pytest.approx(table["roll_recorded"][0], abs=1e-12)  # roll0, less the sensor's offset
+    np.testing.assert_allclose(table["rudder_angle"], amadeus.fin - VEHICLE["fin_offset"], atol=1e-9)
+    assert 0.1 < np.median(table["speed"][table["scored"] > 0]) < 0.6
     rms = (out / "rms.csv").read_text().splitlines()
-    assert rms[0].startswith("glides,samples") and len(rms) == 4
+    assert rms[0].startswith("glides,samples") and rms[0].endswith("heading_rate_rms_rad_per_s,roll_rms_rad")
+    assert len(rms) == 4
+    assert "surfacing at 3740 s" in run.stdout and "the glider's dead reckoning 1620 m" in run.stdout
     assert (out / "replay.png").stat().st_size > 10000
 
 
@@ -190,7 +194,7 @@ def test_the_fit_recovers_gliders_in_the_conditions_users_bring(short, tmp_path,
         assert not synthetic_rec.battery_recorded and "no battery_position column" in synthetic_rec.notes[0]
         assert "battery_mass" not in default_fit([synthetic_rec])
     if condition == "no density":
-        assert synthetic_rec.density is None and "no density column" in synthetic_rec.notes[-1]
+        assert synthetic_rec.density is None and any("no density column" in n for n in synthetic_rec.notes)
     fitted, report = calibrate(synthetic_rec, tuple(truth), vehicle=vehicle)
     errors = relative_errors(fitted, truth)
     assert max(errors.values()) < 1e-3, errors
@@ -212,7 +216,8 @@ def test_one_fit_to_two_recordings_of_one_glider_in_different_water(short):
 # ------------------------------------------------------------------ fits that cannot fool (part 3)
 
 def test_a_fit_on_a_bound_or_with_a_singular_jacobian_is_refused(short, tmp_path):
-    truth = dict(ballast_density=1021.5, K_D0=6.8, z_CB_h=0.0061, x_CB_h=-0.0091)
+    # the point law at the surface, undamped there: the glider this fit's bound was found with
+    truth = dict(ballast_density=1021.5, K_D0=6.8, z_CB_h=0.0061, x_CB_h=-0.0091, hull_length=0.0, K_Q_linear=0.0)
     rec = replace(synthetic(short, truth), battery_position=np.zeros_like(short.time), battery_recorded=False)
     # a start 2.5 kg/m3 too light with only the drag to fit: the drag runs to its bound
     with pytest.raises(CalibrationError, match=r"the data do not determine K_D0: K_D0 ended on a bound"):
@@ -225,7 +230,7 @@ def test_a_fit_on_a_bound_or_with_a_singular_jacobian_is_refused(short, tmp_path
 
 
 def test_a_recording_where_nothing_moves_is_refused(amadeus, tmp_path):
-    still = replace(amadeus, ballast_pumped=np.full_like(amadeus.time, 1e-6),
+    still = replace(amadeus.in_the_plane(), ballast_pumped=np.full_like(amadeus.time, 1e-6),
                     battery_position=np.zeros_like(amadeus.time))
     path = tmp_path / "still.csv"
     write_csv(path, still)
@@ -412,7 +417,9 @@ def test_recordings_as_they_come(amadeus, tmp_path):
     assert run.returncode == 0, run.stderr
     notes = [line for line in run.stderr.splitlines() if line.strip()]
     assert notes == ["harness: note: recording.csv has no battery_position column: the battery is held at 0",
-                     "harness: note: recording.csv has no density column: uniform water of the parameter rho"]
+                     "harness: note: recording.csv has no density column: uniform water of the parameter rho",
+                     "harness: note: recording.csv has no fin, heading or roll columns: the rudder is held at 0 "
+                     "(amidships); the replay starts from heading 0 and roll 0 and does not score them"]
     table = np.genfromtxt(tmp_path / "r" / "replay.csv", delimiter=",", names=True)
     assert np.all(table["battery_position"] == 0) and "m_speed" not in table.dtype.names
     # a folder with glob brackets in its name, given as the plain path it is
@@ -593,3 +600,125 @@ def test_sweep_takes_its_base_parameters_from_a_file(tmp_path):
         assert "1 missions, 0 failed" in run.stdout
         tables.append((out / "sweep.csv").read_text().splitlines())
     assert tables[0][0] == tables[1][0] and tables[0][1] != tables[1][1]  # same sample, another K_D: other figures
+
+
+# ------------------------------------------------------------------ three dimensions (issue 16 item 5, issue 17)
+
+def synthetic_3d(rec, truth):
+    """The recording's pump, battery and fin (its heading and roll only as the start), with the depth, pitch,
+    heading and roll the FMU flew with the parameters `truth` (the roll as a sensor reading roll_offset when
+    level would record it); the pressure consistent with the flown depth by flying again."""
+    rec = replace(rec, navigation=None, battery_roll=None)
+    replayer = Replayer()
+    try:
+        for _ in range(5):
+            flown = replayer.fly(rec, glider(truth))
+            rec = replace(rec, source="synthetic", depth=flown["z"], pitch=flown["theta"], pressure=None,
+                          heading=np.mod(flown["heading"], 2 * math.pi), roll=flown["roll"] + truth["roll_offset"])
+    finally:
+        replayer.close()
+    return rec
+
+
+def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_flew(short):
+    """The recorded fin schedule flown with known lateral coefficients, fin offset and attitude-sensor offset:
+    calibrate's default lateral set, from the vehicle's values, finds them again (K_delta follows K_MY_delta
+    as one rudder does)."""
+    from harness.calibrate import DEFAULT_LATERAL
+    start = glider()
+    truth = dict(start, K_MY_delta=1.05, K_MY=42.0, fin_offset=0.02, K_MR=7.5, K_MR_delta=-0.45, roll_offset=0.04)
+    truth["K_delta"] = start["K_delta"] * truth["K_MY_delta"] / start["K_MY_delta"]
+    rec = synthetic_3d(short, truth)
+    rate = np.degrees(np.gradient(np.unwrap(rec.heading), rec.time))
+    assert np.ptp(rate[rec.glides()]) > 1.0 and np.ptp(np.degrees(rec.roll)) > 2.0  # it turns and rolls
+    fitted, report = calibrate(rec, DEFAULT_LATERAL, params=start)
+    names = set(DEFAULT_LATERAL) | {"K_delta"}
+    errors = {n: abs(fitted[n] - truth[n]) / max(abs(truth[n]), 0.01) for n in names}
+    assert max(errors.values()) < 1e-3, errors
+    assert report["heading_rate_rms"] < 1e-3 * report["start_heading_rate_rms"]
+    assert report["longitudinal"].startswith("held at the start")
+    assert all(fitted[n] == start[n] for n in ("K_D0", "ballast_density", "z_CB_h", "K_R"))
+
+
+def test_a_lateral_fit_the_data_cannot_determine_is_refused(short):
+    """The roll's offset and the rudder's roll moment on a recording whose fin never moves: a singular
+    Jacobian, refused as the longitudinal fit refuses one."""
+    held_fin = replace(short, fin=np.full_like(short.time, 0.03), navigation=None)
+    with pytest.raises(CalibrationError, match=r"the lateral fit: .*(determine|singular)"):
+        calibrate(held_fin, ("fin_offset", "K_MY_delta"), params=glider())
+
+
+def test_the_default_lateral_set_is_what_the_recording_steers_and_records(short):
+    """A glider that rolls its battery and records no fin gets no rudder in its default lateral set, one
+    without a roll record no roll parameters; naming them is refused in one line, before any flight."""
+    from harness.calibrate import default_lateral
+    assert default_lateral([short]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset")
+    rolled = replace(short, fin=None, battery_roll=np.zeros_like(short.time))
+    assert default_lateral([rolled]) == ("K_MY", "K_MR", "roll_offset")
+    assert default_lateral([replace(short, roll=None)]) == ("K_MY_delta", "K_MY", "fin_offset")
+    with pytest.raises(CalibrationError, match=r"^short has no fin record: K_MY_delta, fin_offset cannot be fitted$"):
+        calibrate(rolled, ("K_MY_delta", "fin_offset", "K_MY"), params=glider())
+    with pytest.raises(CalibrationError, match=r"^short has no heading record: the lateral fit \(K_MY\) needs"):
+        calibrate(replace(short, heading=None), ("K_MY",), params=glider())
+
+
+def test_a_recording_without_a_fin_replays_with_the_rudder_at_0_and_says_so_in_one_line(amadeus, tmp_path):
+    path = tmp_path / "no-fin.csv"
+    write_csv(path, replace(amadeus.part(amadeus.time <= 1300.0), fin=None, battery_roll=None, navigation=None))
+    rec = load_recording(path)
+    assert rec.fin is None and rec.heading is not None and rec.roll is not None
+    assert rec.notes == ["no-fin.csv has no fin column: the rudder is held at 0 (amidships)"]
+    run = harness("replay", path, "--output-dir", tmp_path / "r")
+    assert run.returncode == 0, run.stderr
+    notes = [line for line in run.stderr.splitlines() if line.strip()]
+    assert notes == ["harness: note: no-fin.csv has no fin column: the rudder is held at 0 (amidships)"]
+    table = np.genfromtxt(tmp_path / "r" / "replay.csv", delimiter=",", names=True)
+    assert "rudder_angle" not in table.dtype.names and "heading_recorded" in table.dtype.names
+    assert table["heading"][0] == pytest.approx(table["heading_recorded"][0], abs=1e-12)
+
+
+def test_local_north_and_east_of_a_fix():
+    """WGS 84's meridian and parallel at 45 deg against the textbook series for a degree of each (111131.78 m
+    and 78846.0 m per degree there), and the wrap at the antimeridian."""
+    from harness.recordings import north_east
+    north, east = north_east(45.01, 0.01, 45.0, 0.0)
+    assert float(north) == pytest.approx(1111.3178, rel=2e-5) and float(east) == pytest.approx(788.460, rel=2e-5)
+    north, east = north_east(45.0, -179.995, 45.0, 179.995)
+    assert float(north) == 0.0 and float(east) == pytest.approx(788.460, rel=2e-5)
+
+
+def test_the_surfacing_positions_on_a_constructed_segment():
+    """One dive between two fixes: the glider reckons (90, 40), the fix is (100, 50), the FMU flies (80, 60)
+    through the water in 1000 s and the current estimated at the fix is (0.01, 0.02) m/s, so that over ground
+    it reaches (90, 80): the three distances are those of the plane geometry, and the track is put at the
+    fix the dive starts from."""
+    from harness.navigation import format_surfacings, surfacings, track
+    from harness.recordings import Navigation, Recording
+    from harness.replay import segment_currents
+    t = np.arange(0.0, 1201.0, 10.0)
+    depth = np.where((t > 100) & (t < 1100), 20.0 * np.sin(np.pi * (t - 100) / 1000) ** 2 + 0.5, 0.5)
+    nav = Navigation((45.0, 7.0), dead_reckoning=np.array([[100.0, 5.0, -3.0], [1090.0, 95.0, 37.0]]),
+                     fixes=np.array([[100.0, 5.0, -3.0], [1100.0, 105.0, 47.0]]),
+                     currents=np.array([[1100.0, 0.01, 0.02]]))
+    zeros = np.zeros_like(t)
+    rec = Recording("constructed", t, depth, zeros, zeros, zeros, navigation=nav)
+    assert nav.dives(rec.time, rec.depth) == [(0, 1)]
+    current_north, current_east = segment_currents(rec)
+    assert np.all(current_north == 0.01) and np.all(current_east == 0.02)
+    s = np.clip((t - 100.0) / 1000.0, 0.0, 1.0)
+    flown = dict(water_north=80.0 * s + 7.0, water_east=60.0 * s - 2.0, current_north=current_north,
+                 current_east=current_east)
+    flown["north"] = flown["water_north"] + current_north * t
+    flown["east"] = flown["water_east"] + current_east * t
+    placed = track(rec, flown)
+    assert placed["water_north"][10] == pytest.approx(5.0) and placed["water_east"][10] == pytest.approx(-3.0)
+    (row,) = surfacings(rec, flown)
+    assert row["underwater"] == 1000.0 and row["fix"] == [105.0, 47.0]
+    assert row["dead_reckoning"] == [95.0, 37.0] and row["dead_reckoning_error"] == pytest.approx(math.hypot(10, 10))
+    assert row["through_water"] == pytest.approx([85.0, 57.0])
+    assert row["through_water_error"] == pytest.approx(math.hypot(20, 10))
+    assert row["over_ground"] == pytest.approx([95.0, 77.0])
+    assert row["over_ground_error"] == pytest.approx(math.hypot(10, 30))
+    assert format_surfacings([row]) == ("surfacing at 1100 s after 1000 s: from the GPS fix, the glider's dead "
+                                        "reckoning 14 m, the FMU without current 22 m, the FMU with the glider's "
+                                        "current estimate 32 m (current +0.010 N, +0.020 E m/s)")
