@@ -5,13 +5,11 @@ reach the caller, the model-exchange derivatives; and --fmi on the command line.
 
 import math
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import REPO
+from conftest import REPO, harness, one_line_error
 from harness import engine, fly
 from harness.calibrate import calibrate
 from harness.errors import FlightError
@@ -44,8 +42,7 @@ def test_the_paper_flight_is_the_same_through_fmi2_and_fmi3(fmu):
 
 
 def test_check_flies_the_fmi3_build_to_the_golden_result(fmu):
-    run = subprocess.run([sys.executable, "-m", "harness", "check", "--fmi", "3"], cwd=REPO, capture_output=True,
-                         text=True, timeout=300)
+    run = harness("check", "--fmi", "3")
     assert run.returncode == 0, run.stdout + run.stderr
     assert "PASS  matches the golden result" in run.stdout and "8 passed, 0 failed" in run.stdout
 
@@ -220,13 +217,6 @@ def test_model_exchange_derivatives_vanish_at_the_steady_glide_in_both_versions(
 
 # ---- --fmi on the command line
 
-def one_line_error(run, status, *words):
-    assert run.returncode == status, (run.stdout, run.stderr)
-    lines = [line for line in run.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, run.stderr
-    for word in words:
-        assert word in lines[0], lines[0]
-
 
 COMMANDS = [["fly"], ["check"], ["trim", "--ballast-mass", "2.2"], ["sweep", "--vary", "heavy=2:2.2"], ["golden"],
             ["replay", AMADEUS], ["calibrate", AMADEUS]]
@@ -245,14 +235,12 @@ def fmi2_only_checkout(fmu, tmp_path_factory):
 
 @pytest.mark.parametrize("command", COMMANDS, ids=lambda c: c[0])
 def test_fmi3_without_an_fmi3_build_says_how_to_build_it(fmi2_only_checkout, command, tmp_path):
-    run = subprocess.run([sys.executable, "-m", "harness", *map(str, command), "--fmi", "3"], cwd=fmi2_only_checkout,
-                         capture_output=True, text=True, timeout=120)
+    run = harness(*command, "--fmi", "3", cwd=fmi2_only_checkout, timeout=120)
     one_line_error(run, 2, f"harness {command[0]}: ", "build/fmi3/Glider.fmu does not exist", "run ./build.sh first")
     assert not (fmi2_only_checkout / "out").exists()
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=lambda c: c[0])
 def test_fmi_and_an_fmu_of_another_version_are_refused(fmu, command):
-    run = subprocess.run([sys.executable, "-m", "harness", *map(str, command), "--fmi", "3", "--fmu", BUILDS[2]],
-                         cwd=REPO, capture_output=True, text=True, timeout=120)
+    run = harness(*command, "--fmi", "3", "--fmu", BUILDS[2], timeout=120)
     one_line_error(run, 2, "--fmi 3:", "is an FMI 2.0 FMU")

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import harness
 from harness.calibrate import CalibrationError, calibrate, default_fit
 from harness.errors import UsageError
 from harness.first_guess import first_guess
@@ -21,11 +22,6 @@ REPO = Path(__file__).resolve().parent.parent
 RECORDINGS = REPO / "recordings"
 AMADEUS = RECORDINGS / "amadeus-2014-204-05-000.[de]bd"
 COLUMNS = "time,depth,pitch,ballast_pumped,battery_position"
-
-
-def harness(*args, cwd=REPO, **kw):
-    return subprocess.run([sys.executable, "-m", "harness", *map(str, args)], cwd=cwd, capture_output=True, text=True,
-                          **kw)
 
 
 def refused(run, status, *words):
