@@ -480,6 +480,12 @@
     <!-- 134 --> <ScalarVariable name="hull_length" valueReference="133" causality="parameter" variability="fixed" description="length of the hull along e1, centred on the CB, over which its buoyancy is spread at the surface: each section immersed by the smooth law at its own depth, so that a pitched hull in the waterline is righted by its emerged end (0: the buoyancy acts at the CB, the point law; under water the two are the same)">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
+    <!-- 135 --> <ScalarVariable name="K_MR_alpha" valueReference="134" causality="parameter" variability="fixed" description="roll moment coefficient of the angle of attack: roll moment K_MR_alpha alpha V^2, positive rolling starboard down at a positive angle of attack (a glider's asymmetry: a twisted wing, a wing set at a small incidence; not in the paper: 0, a symmetric glider; with it nonzero no flight stays in the vertical plane; docs/three-dimensions.md)">
+      <Real unit="kg/rad" start="0"/>
+    </ScalarVariable>
+    <!-- 136 --> <ScalarVariable name="K_MY_alpha" valueReference="135" causality="parameter" variability="fixed" description="yaw moment coefficient of the angle of attack: yaw moment K_MY_alpha alpha V^2, positive turning to starboard at a positive angle of attack (a glider's asymmetry: a bent fin, a fin set at a small incidence to the lift's flow; not in the paper: 0; docs/three-dimensions.md)">
+      <Real unit="kg/rad" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -50,11 +50,12 @@ from .replay import Replayer, check_tank, glider, heading_rate, recorded_roll, r
 DEFAULT_FIT = ("ballast_density", "K_D0", "K_M", "z_CB_h", "x_CB_h", "battery_mass", "hull_compressibility")
 OPTIONAL = ("K_M", "battery_mass", "hull_compressibility")
 BATTERY_PARAMETERS = ("battery_mass", "battery_x")
-# The lateral fit's default set: the rudder's yaw moment, the weathercock stability and the fin's zero for the
-# heading; the roll moments of the side-slip and of the rudder and the attitude sensor's offset for the roll.
-DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset")
-LATERAL_OPTIONAL = ("K_MR", "K_MY", "K_MR_delta")
-ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_P", "K_P_linear", "roll_offset")
+# The lateral fit's default set: the rudder's yaw moment, the weathercock stability, the fin's zero and the lift's
+# yaw moment (a glider's asymmetry, which turns a dive and a climb opposite ways) for the heading; the roll
+# moments of the side-slip and of the rudder and the attitude sensor's offset for the roll.
+DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset", "K_MY_alpha")
+LATERAL_OPTIONAL = ("K_MR", "K_MY", "K_MR_delta", "K_MY_alpha")
+ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_MR_alpha", "K_P", "K_P_linear", "roll_offset")
 RUDDER_PARAMETERS = ("K_MY_delta", "K_delta", "K_MR_delta", "fin_offset")  # seen only through a recorded fin
 # Fitting the first scales the others by the same factor: the rudder's side force and roll moment are its lift
 # at its arm and height, which the yaw moment's fit does not change (unless they are fitted themselves).
@@ -63,6 +64,8 @@ LATERAL = {
     "K_MY_delta": (0.0, 500.0, 1.0),
     "K_delta": (0.0, 1000.0, 1.0),
     "K_MR_delta": (-500.0, 500.0, 1.0),
+    "K_MR_alpha": (-500.0, 500.0, 1.0),
+    "K_MY_alpha": (-500.0, 500.0, 0.1),
     "K_MY": (0.0, 2000.0, 10.0),
     "K_R": (0.0, 5000.0, 10.0),
     "K_R_linear": (0.0, 100.0, 1.0),

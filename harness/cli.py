@@ -576,12 +576,12 @@ def _describe_kind(glide):
 
 def cmd_trim(args):
     from .analysis import wrap_angle
-    from .trim import STEERING, plane_params, trim
+    from .trim import STEERING, plane_params, trim, turns
     fmu = fmu_of(args)
     md = glider_model_description(str(fmu), fmu.stat().st_mtime_ns)
     params = parse_params(args.param, md, args, fmu)
     rudder, roll = (params.get(name, 0.0) for name in STEERING)
-    if rudder != 0.0 or roll != 0.0:
+    if turns(params):
         return report_spiral(args.ballast_mass, rudder, roll, plane_params(params), fmu)
     params = plane_params(params)  # the rudder amidships, the battery unrolled: the glide in the plane, exactly
     found = trim(args.ballast_mass, params, fmu)

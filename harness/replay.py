@@ -45,6 +45,9 @@ VEHICLE = load_vehicle(DEFAULT_VEHICLE)
 # surface is at z = 0.
 FOLLOW_ACTUATORS = dict(pump_rate=0.2, pump_time_constant=1.0, battery_speed=0.005, battery_time_constant=1.0,
                         battery_roll_speed=1.0, battery_roll_time_constant=1.0, surface_z=0.0)
+# A recording without its steering and attitude (Recording.in_the_plane) is flown in the vertical plane: the
+# glider's asymmetry (the lift's roll and yaw moments) is left out with the rest of the third dimension.
+ASYMMETRY = dict(K_MR_alpha=0.0, K_MY_alpha=0.0)
 SEA_WATER_COMPRESSIBILITY = 4.4e-10  # 1/Pa: (1/rho) d rho / dp of sea water (TEOS-10: 4.27e-10 to 4.47e-10 at 4 to 18 C)
 TOLERANCE = 1e-8  # the FMU's integrator tolerance in a replay, unless the parameters give one
 OUTPUTS = ("z", "theta", "z_rate", "x", "speed", "alpha", "heading", "yaw", "roll", "north", "east", "water_north",
@@ -194,6 +197,11 @@ def heading_rate(time, angle):
     return np.gradient(smooth, time)
 
 
+def in_the_plane(rec):
+    """A recording with no steering or attitude record, which the FMU flies in the vertical plane."""
+    return rec.fin is None and rec.battery_roll is None and rec.heading is None and rec.roll is None
+
+
 def check_tank(rec, params, u=None):
     """The tank must hold what the recording pumps: the FMU would clamp the command and fly something else."""
     u = inputs(rec, params) if u is None else u
@@ -226,6 +234,8 @@ class Replayer:
         limits = steering_limits(p, u)
         start = dict(flown_parameters(p), **limits, x0=0.0, z0=float(rec.depth[0]), theta0=float(rec.pitch[0]),
                      U0=0.0, W0=0.0, Q0=0.0, **start_attitude(rec, p))
+        if in_the_plane(rec):
+            start.update(ASYMMETRY)
         sources = [Recording(rec.time, u)]
         if hold_heading:
             if rec.heading is None or "rudder_angle" not in u:

@@ -31,7 +31,8 @@ from .errors import HarnessError
 from .fmu import DEFAULT_FMU, parameter_defaults
 from .trim import plane_params, steady_glide, water_density
 
-CONTINUATION_STEPS = 8  # rudder and roll reached in this many steps from the glide in the plane
+CONTINUATION_STEPS = 8  # rudder, roll and asymmetry reached in this many steps from the glide in the plane
+ASYMMETRY = ("K_MR_alpha", "K_MY_alpha")  # the lift's roll and yaw moments: a glider that turns with its rudder amidships
 
 
 class NoSpiral(HarnessError):
@@ -136,9 +137,11 @@ def loads(p, M, c, velocity, rates, roll, pitch, rudder):
         drag = (p["K_D0"] + p["K_D"] * alpha ** 2) * q
         force = force + flow_to_body(alpha, beta) @ np.array([-drag, -p["K_beta"] * beta * q, -p["K_alpha"] * alpha * q])
         force[1] -= p["K_delta"] * rudder * q
-        moment = moment + q * np.array([-(p["K_MR"] * beta + p["K_P"] * rates[0]) + p["K_MR_delta"] * rudder,
+        moment = moment + q * np.array([-(p["K_MR"] * beta + p["K_P"] * rates[0]) + p["K_MR_delta"] * rudder
+                                        + p["K_MR_alpha"] * alpha,
                                         -(p["K_M"] * alpha + p["K_Q"] * rates[1]),
-                                        p["K_MY"] * beta - p["K_R"] * rates[2] + p["K_MY_delta"] * rudder])
+                                        p["K_MY"] * beta - p["K_R"] * rates[2] + p["K_MY_delta"] * rudder
+                                        + p["K_MY_alpha"] * alpha])
     moment = moment - np.array([p["K_P_linear"], p["K_Q_linear"], p["K_R_linear"]]) * np.asarray(rates)
     return force, moment
 
@@ -175,7 +178,8 @@ def attitude_and_momentum_rates(p, mass, roll, pitch, momenta, rudder=0.0):
 def steady_spiral(ballast_mass, rudder_angle=0.0, battery_roll=0.0, params=None, fmu=DEFAULT_FMU):
     """The steady spiral at a constant ballast mass, rudder angle and battery roll (the battery's
     offset at the parameter battery_position), continued from the steady glide in the plane (the one
-    the glider settles into, by the stability of fmu's linearized motion)."""
+    the glider settles into, by the stability of fmu's linearized motion); with the commands and the
+    glider's asymmetry (K_MR_alpha, K_MY_alpha: it turns with the rudder amidships) scaled up together."""
     p = _params(params)
     glide = steady_glide(ballast_mass, plane_params(params), fmu)  # refuses a mass the tank cannot hold, or no glide
     x = np.array([glide.speed * math.cos(glide.alpha), 0.0, glide.speed * math.sin(glide.alpha), 0.0, glide.theta, 0.0])
@@ -187,8 +191,9 @@ def steady_spiral(ballast_mass, rudder_angle=0.0, battery_roll=0.0, params=None,
     steps = 0 if untouched else CONTINUATION_STEPS
     for k in range(1, steps + 1):
         rudder, roll = rudder_angle * k / CONTINUATION_STEPS, battery_roll * k / CONTINUATION_STEPS
+        pk = dict(p, **{name: p[name] * k / CONTINUATION_STEPS for name in ASYMMETRY})
         mass = mass_matrix(p, ballast_mass, p.get("battery_position", 0.0), roll)
-        solution = root(lambda u: balances(p, ballast_mass, rudder, roll, u, mass) / scale, x, method="hybr",
+        solution = root(lambda u: balances(pk, ballast_mass, rudder, roll, u, mass) / scale, x, method="hybr",
                         options=dict(xtol=1e-14))
         # hybr reports "no good progress" once it is at the root to round-off: the residual decides
         if not np.max(np.abs(solution.fun)) < 1e-11:
@@ -222,8 +227,11 @@ def turning_first_order(ballast_mass, params=None):
     zeroth order; to first order the longitudinal balances do not change, and the three lateral ones
     (side force, roll and yaw moments) are linear in V, roll and Omega, with P = -Omega sin theta0,
     R = Omega cos theta0, Q = 0, beta = V / V0. Written out from the balances by hand, apart from
-    balances() above."""
+    balances() above. For a symmetric glider (its glide in the plane the zeroth order)."""
     p = _params(params)
+    if any(p[name] != 0.0 for name in ASYMMETRY):
+        raise HarnessError(f"turning_first_order is about a glide in the plane: {' and '.join(ASYMMETRY)} turn the "
+                           f"glider out of it with the rudder amidships")
     glide = steady_glide(ballast_mass, plane_params(params))
     M, c, mm = mass_matrix(p, ballast_mass, p.get("battery_position", 0.0), 0.0)
     V0, a0, t0 = glide.speed, glide.alpha, glide.theta

@@ -191,6 +191,13 @@ PLANE_STATES = ("theta", "momentum_U", "momentum_W", "angular_momentum_CB", "bat
 SPIRAL_STATES = ("roll", "theta", "momentum_U", "momentum_V", "momentum_W", "angular_momentum_CB_x",
                  "angular_momentum_CB", "angular_momentum_CB_z", "battery_offset", "battery_roll_angle")
 STEERING = ("rudder_angle", "battery_roll")  # the held inputs that turn the glider out of its plane
+ASYMMETRY = ("K_MR_alpha", "K_MY_alpha")  # and the parameters that turn it with the rudder amidships (the lift's moments)
+
+
+def turns(params):
+    """Whether the glider of params (with its held commands) leaves the vertical plane: a rudder or battery roll,
+    or an asymmetric glider (harness.spiral.steady_spiral is then its steady motion)."""
+    return any(float((params or {}).get(name, 0.0)) != 0.0 for name in STEERING + ASYMMETRY)
 
 
 def plane_params(params):
@@ -293,12 +300,13 @@ def steady_glide(ballast_mass, params=None, fmu=DEFAULT_FMU):
 
 def steady_state(ballast_mass, params=None, fmu=DEFAULT_FMU):
     """The steady motion at a constant ballast mass with the commands held among params: the steady glide
-    in the plane (steady_glide) with the rudder amidships and the battery unrolled, else the steady spiral
+    in the plane (steady_glide) with the rudder amidships, the battery unrolled and a symmetric glider, else the
+    steady spiral
     (harness.spiral.steady_spiral at the held rudder_angle and battery_roll), which has the glide's names
     (speed, alpha, theta, glide_path_angle)."""
     params = dict(params or {})
     rudder, roll = (float(params.get(name, 0.0)) for name in STEERING)
-    if rudder == 0.0 and roll == 0.0:
+    if not turns(params):
         return steady_glide(ballast_mass, params, fmu)
     from .fmu import require_fmu
     fmu = Path(require_fmu(fmu))

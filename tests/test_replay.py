@@ -617,18 +617,21 @@ def synthetic_3d(rec, truth):
 
 
 def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_flew(short):
-    """The recorded fin schedule flown with known lateral coefficients, fin offset and attitude-sensor offset:
-    calibrate's default lateral set, from the vehicle's values, finds them again (K_delta follows K_MY_delta
-    as one rudder does)."""
+    """The recorded fin schedule flown with known lateral coefficients, fin offset, attitude-sensor offset and
+    asymmetry (the lift's roll and yaw moments): calibrate's default lateral set with K_MR_alpha, from the
+    vehicle's values (a symmetric glider), finds them again (K_delta follows K_MY_delta as one rudder does)."""
     from harness.calibrate import DEFAULT_LATERAL
     start = glider()
-    truth = dict(start, K_MY_delta=1.05, K_MY=42.0, fin_offset=0.02, K_MR=7.5, K_MR_delta=-0.45, roll_offset=0.04)
+    truth = dict(start, K_MY_delta=1.05, K_MY=42.0, fin_offset=0.02, K_MR=7.5, K_MR_delta=-0.45, roll_offset=0.04,
+                 K_MY_alpha=-0.3, K_MR_alpha=-6.0)
     truth["K_delta"] = start["K_delta"] * truth["K_MY_delta"] / start["K_MY_delta"]
+    assert start["K_MY_alpha"] == start["K_MR_alpha"] == 0.0
     rec = synthetic_3d(short, truth)
     rate = np.degrees(np.gradient(np.unwrap(rec.heading), rec.time))
     assert np.ptp(rate[rec.glides()]) > 1.0 and np.ptp(np.degrees(rec.roll)) > 2.0  # it turns and rolls
-    fitted, report = calibrate(rec, DEFAULT_LATERAL, params=start)
-    names = set(DEFAULT_LATERAL) | {"K_delta"}
+    fit = DEFAULT_LATERAL + ("K_MR_alpha",)
+    fitted, report = calibrate(rec, fit, params=start)
+    names = set(fit) | {"K_delta"}
     errors = {n: abs(fitted[n] - truth[n]) / max(abs(truth[n]), 0.01) for n in names}
     assert max(errors.values()) < 1e-3, errors
     assert report["heading_rate_rms"] < 1e-3 * report["start_heading_rate_rms"]
@@ -648,10 +651,11 @@ def test_the_default_lateral_set_is_what_the_recording_steers_and_records(short)
     """A glider that rolls its battery and records no fin gets no rudder in its default lateral set, one
     without a roll record no roll parameters; naming them is refused in one line, before any flight."""
     from harness.calibrate import default_lateral
-    assert default_lateral([short]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset")
+    assert default_lateral([short]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset",
+                                        "K_MY_alpha")
     rolled = replace(short, fin=None, battery_roll=np.zeros_like(short.time))
-    assert default_lateral([rolled]) == ("K_MY", "K_MR", "roll_offset")
-    assert default_lateral([replace(short, roll=None)]) == ("K_MY_delta", "K_MY", "fin_offset")
+    assert default_lateral([rolled]) == ("K_MY", "K_MR", "roll_offset", "K_MY_alpha")
+    assert default_lateral([replace(short, roll=None)]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MY_alpha")
     with pytest.raises(CalibrationError, match=r"^short has no fin record: K_MY_delta, fin_offset cannot be fitted$"):
         calibrate(rolled, ("K_MY_delta", "fin_offset", "K_MY"), params=glider())
     with pytest.raises(CalibrationError, match=r"^short has no heading record: the lateral fit \(K_MY\) needs"):

@@ -82,6 +82,8 @@ static void params_from_values(Model *m) {
     p->K_delta = v[VR_K_delta];
     p->K_MY_delta = v[VR_K_MY_delta];
     p->K_MR_delta = v[VR_K_MR_delta];
+    p->K_MR_alpha = v[VR_K_MR_alpha];
+    p->K_MY_alpha = v[VR_K_MY_alpha];
     p->K_P_linear = v[VR_K_P_linear];
     p->K_Q_linear = v[VR_K_Q_linear];
     p->K_R_linear = v[VR_K_R_linear];
@@ -325,7 +327,7 @@ static void switching(void *context, double t, const double *y, int n, double *g
 static int stays_in_plane(const Model *m) {
     GliderInputs in = inputs_at(m, m->core.time);
     return m->core.rate[INPUT_rudder_angle] == 0.0 && m->core.rate[INPUT_battery_roll] == 0.0 &&
-           glider_in_plane(m->core.state, &in);
+           glider_in_plane(&m->params, m->core.state, &in);
 }
 
 /* Why a flight stopped at the vertical attitude, where the integrator cannot go on. */

@@ -113,8 +113,8 @@ void glider_switching_functions(const GliderParams *p, const double *state, cons
     out[11] = in->rudder_angle + p->rudder_limit;
 }
 
-int glider_in_plane(const double *s, const GliderInputs *in) {
-    return s[STATE_PHI] == 0.0 && s[STATE_PSI] == 0.0 && s[STATE_P_V] == 0.0 && s[STATE_H_P] == 0.0 &&
+int glider_in_plane(const GliderParams *p, const double *s, const GliderInputs *in) {
+    return p->K_MR_alpha == 0.0 && p->K_MY_alpha == 0.0 && s[STATE_PHI] == 0.0 && s[STATE_PSI] == 0.0 && s[STATE_P_V] == 0.0 && s[STATE_H_P] == 0.0 &&
            s[STATE_H_R] == 0.0 && s[STATE_BATTERY_ROLL] == 0.0 && in->rudder_angle == 0.0 && in->battery_roll == 0.0 &&
            in->current_north == 0.0 && in->current_east == 0.0 && in->current_down == 0.0 &&
            in->current_north_rate == 0.0 && in->current_east_rate == 0.0 && in->current_down_rate == 0.0;
@@ -450,6 +450,12 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
     fv -= p->K_delta * delta * q;
     mp += (-(p->K_MR * beta + p->K_P * o->P) + p->K_MR_delta * delta) * q;
     mr += (p->K_MY * beta - p->K_R * o->R + p->K_MY_delta * delta) * q;
+    /* an asymmetric glider's lift (a twisted wing, a wing or fin set at an incidence) rolls and yaws it
+     * in proportion to the angle of attack: opposite ways in a dive and a climb */
+    if (p->K_MR_alpha != 0.0 || p->K_MY_alpha != 0.0) {
+        mp += p->K_MR_alpha * o->alpha * q;
+        mr += p->K_MY_alpha * o->alpha * q;
+    }
     mp -= p->K_P_linear * o->P;
     mr -= p->K_R_linear * o->R;
     if (o->buoyancy_arm != 0.0) mr -= o->density * p->v * p->g * o->buoyancy_arm * k2;  /* (0, k3, -k2) rho v g arm */
@@ -488,7 +494,7 @@ static OUT_OF_LINE void out_of_plane(const GliderParams *p, const double *s, con
     rotation(o);
 }
 
-/* plane: glider_in_plane(s, in), and the sides held (if any) those of the plane's commands: the lateral
+/* plane: glider_in_plane(p, s, in), and the sides held (if any) those of the plane's commands: the lateral
  * terms, exact zeros there, are not computed (every longitudinal quantity is computed alike either way). */
 static void evaluate(const GliderParams *p, const double *s, const GliderInputs *in, const signed char *side,
                      int plane, GliderPoint *o) {
@@ -512,7 +518,7 @@ static void evaluate(const GliderParams *p, const double *s, const GliderInputs 
 }
 
 void glider_evaluate(const GliderParams *p, const double *s, const GliderInputs *in, GliderPoint *o) {
-    evaluate(p, s, in, NULL, glider_in_plane(s, in), o);
+    evaluate(p, s, in, NULL, glider_in_plane(p, s, in), o);
     /* for the outputs and the invariants, whether the flight needed them or not */
     rotation(o);
     lateral_inertia(p, s, o);
@@ -579,7 +585,7 @@ void glider_derivatives_on_branch(const GliderParams *p, const double *s, const 
 }
 
 void glider_derivatives(const GliderParams *p, const double *s, const GliderInputs *in, double *ds) {
-    glider_derivatives_on_branch(p, s, in, NULL, glider_in_plane(s, in), ds);
+    glider_derivatives_on_branch(p, s, in, NULL, glider_in_plane(p, s, in), ds);
 }
 
 void glider_state_from_velocities(const GliderParams *p, double x, double y, double z, double roll, double theta,
@@ -651,6 +657,7 @@ const char *glider_check_params(const GliderParams *p) {
                           p->x_CB_tank_empty, p->x_CB_tank_full, p->tank_capacity, p->pump_rate,
                           p->pump_time_constant, p->g, p->v, p->rho, p->K_D0, p->K_D, p->K_alpha, p->K_M, p->K_Q,
                           p->K_beta, p->K_MR, p->K_P, p->K_MY, p->K_R, p->K_delta, p->K_MY_delta, p->K_MR_delta,
+                          p->K_MR_alpha, p->K_MY_alpha,
                           p->K_P_linear, p->K_Q_linear, p->K_R_linear,
                           p->added_mass_U, p->added_mass_W, p->added_inertia_Q, p->added_mass_V, p->added_inertia_P,
                           p->added_inertia_R, p->battery_mass, p->battery_x, p->battery_z, p->battery_speed,

@@ -59,6 +59,7 @@ typedef struct {
     double K_D0, K_D, K_alpha, K_M, K_Q;                /* hydrodynamics, vertical plane (Table 1) */
     double K_beta, K_MR, K_P, K_MY, K_R;                /* side-slip and roll and yaw rate (3-D) */
     double K_delta, K_MY_delta, K_MR_delta;             /* the rudder */
+    double K_MR_alpha, K_MY_alpha;                      /* roll and yaw moments of the lift (asymmetry: 0) */
     double K_P_linear, K_Q_linear, K_R_linear;          /* rate damping at any speed (not in the paper: 0) */
     double added_mass_U, added_mass_W, added_inertia_Q; /* not in the paper: 0 by default */
     double added_mass_V, added_inertia_P, added_inertia_R;
@@ -135,17 +136,18 @@ double glider_tank_x(const GliderParams *p, double tank_mass);
 void glider_switching_functions(const GliderParams *p, const double *state, const GliderInputs *in, int n,
                                 double out[GLIDER_N_SWITCHES]);
 
-/* 1 if the flight is in the vertical plane and stays there while the commands are these: level, on
- * the start heading, no sway, roll or yaw momentum, the battery unrolled (every state of the third
- * dimension after y exactly 0), the rudder amidships, no battery roll commanded and still water (the
- * caller also holds the rudder's and the roll's commands constant). The third dimension's derivatives
- * are then exact zeros (y's included: y may have any value), and stay so. */
-int glider_in_plane(const double *state, const GliderInputs *in);
+/* 1 if the flight is in the vertical plane and stays there while the commands are these: a symmetric
+ * glider (no roll or yaw moment of the lift, K_MR_alpha = K_MY_alpha = 0), level, on the start heading,
+ * no sway, roll or yaw momentum, the battery unrolled (every state of the third dimension after y
+ * exactly 0), the rudder amidships, no battery roll commanded and still water (the caller also holds
+ * the rudder's and the roll's commands constant). The third dimension's derivatives are then exact
+ * zeros (y's included: y may have any value), and stay so. */
+int glider_in_plane(const GliderParams *p, const double *state, const GliderInputs *in);
 
 /* dstate/dt with every rate limit held on one branch between switching points: side[i] (+1 or -1)
  * is the side of switching function i's zero to evaluate the law on, continued smoothly past the
  * zero (a step never sees a kink; the integrator lands on the zero and changes side there).
- * side NULL: the plain laws, as glider_derivatives. in_plane: glider_in_plane(state, in), with the
+ * side NULL: the plain laws, as glider_derivatives. in_plane: glider_in_plane(p, state, in), with the
  * sides (if any) those of the plane's commands, which the caller knows for a whole integration call
  * (1 leaves out the lateral terms, which are exact zeros there; 0 computes them, as zeros or not). */
 void glider_derivatives_on_branch(const GliderParams *p, const double *state, const GliderInputs *in,
