@@ -8,7 +8,8 @@ On amadeus-2014-204-05-000 (the README's sample recording, the shallow Slocum):
 - the 3-D model: the recording as it is (the fin less fin_offset, the heading and roll as the start), first
   replay the same way, and calibrated on the same TRAIN s (calibrate --lateral: the default longitudinal
   set, then DEFAULT_LATERAL), predicting the glides after it. The lateral fit starts from the FMU's own
-  lateral defaults (K_MY, K_MR, K_MY_delta, K_MR_delta, K_delta; fin_offset and roll_offset 0), not from the
+  lateral defaults (K_MY, K_MR, K_MY_delta, K_MR_delta, K_delta, and K_MY_alpha, K_MR_alpha 0: a symmetric
+  glider; fin_offset and roll_offset 0), not from the
   vehicle file's fitted values, with K_R at the vehicle file's 0 (docs/real-gliders.md says why);
 - the references for the heading rate on the scored glides: the recorded rate's RMS about its mean, and
   what a rate proportional to the fin leaves (rate = a (m_fin - b), a and b by least squares on the
@@ -44,7 +45,7 @@ from harness.vehicles import load_vehicle  # noqa: E402
 RECORDING = REPO / "recordings" / "amadeus-2014-204-05-000.[de]bd"
 VEHICLE = "shallow-slocum"
 # the lateral fit's start: the FMU's defaults for these (modelDescription.xml), the offsets 0
-FMU_DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "K_MR", "K_MR_delta", "K_delta")
+FMU_DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "K_MR", "K_MR_delta", "K_delta", "K_MY_alpha", "K_MR_alpha")
 
 
 def fly(rec, params, **kw):
