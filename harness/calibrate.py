@@ -20,7 +20,7 @@ time, the worst determined of the OPTIONAL parameters while the fit is degenerat
 start, the report saying why); a degenerate fit of the first guess's own parameters is refused.
 
 The longitudinal fit flies the recordings in the vertical plane (Recording.in_the_plane: the rudder
-amidships, level, no current), the 2-D model's flight: the depth rate and the pitch are the plane's, and
+amidships, level, no current, a symmetric glider), the 2-D model's flight: the depth rate and the pitch are the plane's, and
 lateral coefficients it does not fit cannot bend it (a start whose rudder turns the glider at 20 deg/s
 otherwise drags the drag and the trim with it). The 3-D replay with the lateral fit then flies the glides
 of amadeus-2014-204-05-000 0.09 cm/s and 0.07 deg RMS off its flight in the plane (bench/validate_3d.py).

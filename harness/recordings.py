@@ -142,7 +142,8 @@ class Recording:
 
     def in_the_plane(self):
         """The recording without its steering, attitude and navigation: the FMU flies it in the vertical plane
-        (the rudder amidships, level, no current), the 2-D model's flight."""
+        (the rudder amidships, level, no current, the glider's asymmetry left out: harness.replay.in_the_plane),
+        the 2-D model's flight."""
         return replace(self, fin=None, battery_roll=None, heading=None, roll=None, navigation=None)
 
     @property

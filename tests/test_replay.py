@@ -288,7 +288,9 @@ def test_the_vehicles_are_complete_and_cite_their_sources():
 def test_a_vehicle_is_selected_by_name_or_file_in_every_command(amadeus, tmp_path):
     deep = load_vehicle("deep-slocum")
     trim = harness("trim", "--ballast-mass", "1.2", "--vehicle", "deep-slocum")
-    assert trim.returncode == 0 and "steady dive" in trim.stdout, trim.stderr
+    # the Slocum files' lift yaw moment (K_MY_alpha, fitted on amadeus) turns the dive slowly, rudder amidships
+    assert trim.returncode == 0 and "steady spiral (dive, turning to port)" in trim.stdout, trim.stderr
+    assert deep["K_MY_alpha"] < 0.0
     fly = harness("fly", "--vehicle", "deep-slocum", "--scenario", "depth", "--target-depth", "10", "--surface-depth",
                   "3", "--cycles", "1", "--heavy", "1.2", "--light", "0.8", "--output-dir", tmp_path / "fly")
     assert fly.returncode == 0, fly.stderr
@@ -619,13 +621,13 @@ def synthetic_3d(rec, truth):
 def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_flew(short):
     """The recorded fin schedule flown with known lateral coefficients, fin offset, attitude-sensor offset and
     asymmetry (the lift's roll and yaw moments): calibrate's default lateral set with K_MR_alpha, from the
-    vehicle's values (a symmetric glider), finds them again (K_delta follows K_MY_delta as one rudder does)."""
+    vehicle's values (K_MR_alpha 0), finds them again (K_delta follows K_MY_delta as one rudder does)."""
     from harness.calibrate import DEFAULT_LATERAL
     start = glider()
     truth = dict(start, K_MY_delta=1.05, K_MY=42.0, fin_offset=0.02, K_MR=7.5, K_MR_delta=-0.45, roll_offset=0.04,
                  K_MY_alpha=-0.3, K_MR_alpha=-6.0)
     truth["K_delta"] = start["K_delta"] * truth["K_MY_delta"] / start["K_MY_delta"]
-    assert start["K_MY_alpha"] == start["K_MR_alpha"] == 0.0
+    assert start["K_MR_alpha"] == 0.0 and start["K_MY_alpha"] != truth["K_MY_alpha"]
     rec = synthetic_3d(short, truth)
     rate = np.degrees(np.gradient(np.unwrap(rec.heading), rec.time))
     assert np.ptp(rate[rec.glides()]) > 1.0 and np.ptp(np.degrees(rec.roll)) > 2.0  # it turns and rolls
@@ -637,6 +639,25 @@ def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_fl
     assert report["heading_rate_rms"] < 1e-3 * report["start_heading_rate_rms"]
     assert report["longitudinal"].startswith("held at the start")
     assert all(fitted[n] == start[n] for n in ("K_D0", "ballast_density", "z_CB_h", "K_R"))
+
+
+def test_a_recording_in_the_plane_flies_an_asymmetric_glider_in_the_plane(short):
+    """The longitudinal fit flies the recordings in the plane (Recording.in_the_plane): the Slocum files' lift
+    yaw moment (K_MY_alpha) and a roll moment are left out there with the rest of the third dimension, so the
+    flight is the symmetric glider's to the bit; with the steering and attitude recorded, the asymmetry acts."""
+    symmetric = glider(dict(K_MY_alpha=0.0, K_MR_alpha=0.0))
+    asymmetric = glider(dict(K_MY_alpha=-0.5, K_MR_alpha=-5.0))
+    replayer = Replayer()
+    try:
+        flat = short.in_the_plane()
+        plain, turned = replayer.fly(flat, symmetric), replayer.fly(flat, asymmetric)
+        for name in ("z", "theta", "x", "roll", "yaw"):
+            np.testing.assert_array_equal(turned[name], plain[name], err_msg=name)
+        assert np.all(turned["roll"] == 0.0) and np.all(turned["yaw"] == 0.0)
+        steered = replace(short, navigation=None)
+        assert np.max(np.abs(replayer.fly(steered, asymmetric)["roll"] - replayer.fly(steered, symmetric)["roll"])) > 1e-3
+    finally:
+        replayer.close()
 
 
 def test_a_lateral_fit_the_data_cannot_determine_is_refused(short):
