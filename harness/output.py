@@ -47,6 +47,15 @@ def make_folders(folder, made):
         made.append(place)
 
 
+def remove_folders(made):
+    """Take back the folders make_folders made (innermost first), those that are still empty."""
+    for folder in reversed(made):
+        try:
+            folder.rmdir()
+        except OSError:
+            pass
+
+
 def folder_argument(text):
     """argparse type of --output-dir: a non-empty path (an empty one would mean the current folder)."""
     if not text.strip():
@@ -201,11 +210,7 @@ class OutputFolder:
         self._remove_made()
 
     def _remove_made(self):
-        for folder in reversed(self._made):
-            try:
-                folder.rmdir()
-            except OSError:
-                pass
+        remove_folders(self._made)
         self._made = []
 
 

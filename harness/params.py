@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 from .errors import OutputError, UsageError
-from .output import make_folders
+from .output import make_folders, remove_folders
 
 REPLAY_PARAMETERS = {
     "neutral_mass": "kg: water in the tank when the pump reports zero pumped volume",
@@ -145,11 +145,7 @@ class ParameterFile:
         self._made = []
 
     def discard(self):
-        for folder in reversed(self._made):
-            try:
-                folder.rmdir()
-            except OSError:
-                pass
+        remove_folders(self._made)
         self._made = []
 
 

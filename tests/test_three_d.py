@@ -10,7 +10,7 @@ from conftest import REPO
 from harness import fly, steady_glide
 from harness.schedules import PaperSchedule
 from harness.spiral import steady_spiral, turning_first_order
-from three_d import NEUTRAL, NO_HYDRODYNAMICS, P, flight, ramp, wrapped
+from three_d import NEUTRAL, NO_HYDRODYNAMICS, P, flight, model_exchange_at, ramp, wrapped
 
 LATERAL = ("y", "roll", "yaw", "V", "P", "R", "battery_roll_angle", "side_slip", "turn_rate", "roll_rate")
 
@@ -119,20 +119,9 @@ def test_a_uniform_constant_current_adds_itself_to_the_position_rates_and_nothin
     """Model exchange, at a state out of the plane (rolled, yawed, turning, heading0 off north): with a
     constant current the derivatives of x, y, z gain the current rotated into the start frame, and
     every other derivative and output that is not a position over ground is the same to the bit."""
-    from test_dependencies import declared  # the variable list, as fmpy reads it
-    from fmpy.fmi2 import FMU2Model
-    from harness.engine import unzipped
     from ctypes import POINTER, c_double
-    _, _, md = declared(REPO / "modelDescription.xml")
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    model = FMU2Model(guid=md.guid, unzipDirectory=str(unzipped(fmu)), modelIdentifier="Glider", instanceName="c")
-    model.instantiate()
-    model.setupExperiment(startTime=0.0)
-    model.enterInitializationMode()
-    start = dict(heading0=0.6, roll0=0.3, V0=0.05, P0=0.02, R0=-0.03, rudder_angle=0.2)
-    model.setReal([vr[n] for n in start], list(start.values()))
-    model.exitInitializationMode()
-    model.enterContinuousTimeMode()
+    model, md, vr = model_exchange_at(fmu, dict(heading0=0.6, roll0=0.3, V0=0.05, P0=0.02, R0=-0.03, rudder_angle=0.2),
+                                      "c")
     n = len(md.derivatives)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
 
@@ -286,20 +275,9 @@ def fmu_lateral_eigenvalues(fmu, glide):
     the plane (model exchange, central differences): heading and y do not act back, and in the plane
     the longitudinal and lateral blocks are apart."""
     from ctypes import POINTER, c_double
-    from fmpy.fmi2 import FMU2Model
-    from harness.engine import unzipped
-    from test_dependencies import declared
-    _, _, md = declared(REPO / "modelDescription.xml")
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    model = FMU2Model(guid=md.guid, unzipDirectory=str(unzipped(fmu)), modelIdentifier="Glider", instanceName="lat")
-    model.instantiate()
-    model.setupExperiment(startTime=0.0)
-    model.enterInitializationMode()
     start = dict(theta0=glide.theta, U0=glide.speed * math.cos(glide.alpha), W0=glide.speed * math.sin(glide.alpha),
                  ballast_mass=glide.ballast_mass)
-    model.setReal([vr[n] for n in start], list(start.values()))
-    model.exitInitializationMode()
-    model.enterContinuousTimeMode()
+    model, md, vr = model_exchange_at(fmu, start, "lat")
     names = [u.variable.derivative.name for u in md.derivatives]
     n = len(names)
     x0 = np.zeros(n)

@@ -62,3 +62,21 @@ def flight(fmu, stop, step, params=None, inputs=None, names=STATES, points=None,
 
 def wrapped(angle):
     return math.remainder(angle, 2 * math.pi)
+
+
+def model_exchange_at(fmu, start, name="me"):
+    """The FMI 2.0 Glider in continuous-time mode with these start values set in initialization, with its
+    description (as fmpy reads the variable list) and the value references by name."""
+    from fmpy.fmi2 import FMU2Model
+    from conftest import REPO
+    from test_dependencies import declared
+    _, _, md = declared(REPO / "modelDescription.xml")
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    model = FMU2Model(guid=md.guid, unzipDirectory=str(unzipped(fmu)), modelIdentifier="Glider", instanceName=name)
+    model.instantiate()
+    model.setupExperiment(startTime=0.0)
+    model.enterInitializationMode()
+    model.setReal([vr[n] for n in start], list(start.values()))
+    model.exitInitializationMode()
+    model.enterContinuousTimeMode()
+    return model, md, vr
