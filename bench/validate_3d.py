@@ -9,7 +9,7 @@ On amadeus-2014-204-05-000 (the README's sample recording, the shallow Slocum):
   replay the same way, and calibrated on the same TRAIN s (calibrate --lateral: the default longitudinal
   set, then DEFAULT_LATERAL), predicting the glides after it. The lateral fit starts from the FMU's own
   lateral defaults (K_MY, K_MR, K_MY_delta, K_MR_delta, K_delta, and K_MY_alpha, K_MR_alpha 0: a symmetric
-  glider; fin_offset and roll_offset 0), not from the
+  glider; fin_offset, roll_offset and attitude_misalignment 0), not from the
   vehicle file's fitted values, with K_R at the vehicle file's 0 (docs/real-gliders.md says why);
 - the references for the heading rate on the scored glides: the recorded rate's RMS about its mean, and
   what a rate proportional to the fin leaves (rate = a (m_fin - b), a and b by least squares on the
@@ -102,7 +102,8 @@ def main(argv=None):
     print("2-D:", result["2-D first replay (all glides)"], result["2-D calibrated, predicting"], flush=True)
 
     result["3-D first replay with the vehicle file (all glides)"] = glides_row(rec, fly(rec, first))
-    start = dict(first, **fmu_defaults(FMU_DEFAULT_LATERAL), fin_offset=0.0, roll_offset=0.0)
+    start = dict(first, **fmu_defaults(FMU_DEFAULT_LATERAL), fin_offset=0.0, roll_offset=0.0,
+                 attitude_misalignment=0.0)
     result["3-D first replay with the FMU's lateral defaults (all glides)"] = glides_row(rec, fly(rec, start))
     masks = training_masks([rec], train)
     start.update(first_guess([rec], vehicle, masks)[0])

@@ -52,10 +52,12 @@ OPTIONAL = ("K_M", "battery_mass", "hull_compressibility")
 BATTERY_PARAMETERS = ("battery_mass", "battery_x")
 # The lateral fit's default set: the rudder's yaw moment, the weathercock stability, the fin's zero and the lift's
 # yaw moment (a glider's asymmetry, which turns a dive and a climb opposite ways) for the heading; the roll
-# moments of the side-slip and of the rudder and the attitude sensor's offset for the roll.
-DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset", "K_MY_alpha")
+# moments of the side-slip and of the rudder and the attitude sensor's offset and mounting (its frame turned
+# about the hull's vertical axis, which reads part of the pitch as roll) for the roll.
+DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset", "K_MY_alpha",
+                   "attitude_misalignment")
 LATERAL_OPTIONAL = ("K_MR", "K_MY", "K_MR_delta", "K_MY_alpha")
-ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_MR_alpha", "K_P", "K_P_linear", "roll_offset")
+ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_MR_alpha", "K_P", "K_P_linear", "roll_offset", "attitude_misalignment")
 RUDDER_PARAMETERS = ("K_MY_delta", "K_delta", "K_MR_delta", "fin_offset")  # seen only through a recorded fin
 # Fitting the first scales the others by the same factor: the rudder's side force and roll moment are its lift
 # at its arm and height, which the yaw moment's fit does not change (unless they are fitted themselves).
@@ -75,6 +77,7 @@ LATERAL = {
     "K_P_linear": (0.0, 100.0, 1.0),
     "fin_offset": (-0.2, 0.2, 0.01),
     "roll_offset": (-0.2, 0.2, 0.01),
+    "attitude_misalignment": (-0.2, 0.2, 0.01),
 }
 HEADING_RATE_UNIT = math.radians(0.1)  # rad/s: a lateral residual of 1 is 0.1 deg/s of heading rate
 ROLL_UNIT = math.radians(1)            # rad: or 1 degree of roll
@@ -289,7 +292,7 @@ def _lateral_targets(rec, mask, p):
 
 def _lateral_residuals(rec, mask, flown, targets, p):
     parts = [(flown["heading_rate"][mask] - targets[0]) / HEADING_RATE_UNIT]
-    if len(targets) > 1:  # the recorded roll depends on roll_offset, which may be fitted
+    if len(targets) > 1:  # the recorded roll depends on roll_offset and attitude_misalignment, which may be fitted
         parts.append((flown["roll"][mask] - recorded_roll(rec, p)[mask]) / ROLL_UNIT)
     return parts
 

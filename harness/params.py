@@ -23,6 +23,8 @@ REPLAY_PARAMETERS = {
     "hull_compressibility": "1/Pa: the hull's volume shrinks as v (1 - hull_compressibility p)",
     "fin_offset": "rad: the recorded fin angle at which the glider holds its heading (rudder_angle = m_fin - fin_offset)",
     "roll_offset": "rad: what the glider's attitude sensor reads with the glider level (its roll is m_roll - roll_offset)",
+    "attitude_misalignment": "rad: the attitude sensor's frame turned about the hull's vertical axis (it reads roll + "
+                             "attitude_misalignment * tan(pitch), to first order)",
 }
 METADATA_KEYS = ("fit", "vehicle")  # calibrate's report; a vehicle file's name, description and sources
 

@@ -20,7 +20,12 @@ one mapping of a recording onto the FMU:
   it), and north and east are the track over ground with it.
 
 The flight starts from the recorded depth, pitch, heading and roll (heading0, roll0: the start frame's x
-along the recorded heading). Every input is linear between the recorded samples: the FMU gets the
+along the recorded heading). The attitude sensor's reading is the hull's through the sensor's mounting: its
+roll less roll_offset (its reading with the glider level), its frame turned by attitude_misalignment about
+the body's vertical axis (sensor_attitude; 0, the default, takes the reading as the hull's to the bit), so
+that it reads part of the pitch as roll. The start and the scored roll are the hull's the reading means
+(hull_attitude); the scored pitch is the recorded one (the mounting moves it by about misalignment
+times sin(roll): small where the glider flies level, docs/real-gliders.md). Every input is linear between the recorded samples: the FMU gets the
 value at each sample and the slope to the next one (harness.engine.Recording), and its communication
 points are the recorded times. The recorded pump volume and battery position are the actuators' own
 measurements, so the replay makes the model's actuators follow them (FOLLOW_ACTUATORS, whatever a
@@ -62,6 +67,8 @@ REPLAY_BOUNDS = {
                                                 "per dbar would be 1e4 times larger)"),
     "fin_offset": (-0.2, 0.2, "rad", "the fin angle at which the glider holds its heading (0.2 rad is 11 deg)"),
     "roll_offset": (-0.2, 0.2, "rad", "the attitude sensor's roll with the glider level (0.2 rad is 11 deg)"),
+    "attitude_misalignment": (-0.2, 0.2, "rad", "the attitude sensor's frame turned about the hull's vertical axis "
+                                                "(0.2 rad is 11 deg)"),
 }
 
 
@@ -172,16 +179,42 @@ def steering_limits(params, u):
             for name, limit in (("rudder_angle", "rudder_limit"), ("battery_roll", "battery_roll_limit")) if name in u}
 
 
+def sensor_attitude(roll, pitch, misalignment):
+    """(roll, pitch) that an attitude sensor reads on a hull at roll and pitch (Fossen's ZYX Euler angles, the
+    FMU's: R = Rz(yaw) Ry(pitch) Rx(roll)) when the sensor's frame is the hull's turned by `misalignment`
+    (rad) about the body's vertical axis e3: the frame R Rz(misalignment), whose third row is the hull's
+    (-sin pitch, cos pitch sin roll, cos pitch cos roll) times Rz(misalignment). Exact; to first order in the
+    misalignment the roll reads roll + misalignment tan(pitch) (for a small attitude roll cos(misalignment) +
+    pitch sin(misalignment)). Its inverse is the same with -misalignment (R = R_sensor Rz(-misalignment)); 0
+    returns the arguments as they are."""
+    if misalignment == 0.0:
+        return roll, pitch
+    c, s = math.cos(misalignment), math.sin(misalignment)
+    sin_pitch, cos_pitch = np.sin(pitch), np.cos(pitch)
+    sideways = cos_pitch * np.sin(roll)
+    return (np.arctan2(sin_pitch * s + sideways * c, cos_pitch * np.cos(roll)),
+            np.arcsin(np.clip(sin_pitch * c - sideways * s, -1.0, 1.0)))
+
+
+def hull_attitude(rec, params):
+    """(roll, pitch) of the hull that the recorded attitude means: m_roll less roll_offset (the sensor's roll
+    reading with the glider level) and m_pitch, turned back through the sensor's attitude_misalignment
+    (sensor_attitude's inverse); (None, the recorded pitch) without a roll record."""
+    if rec.roll is None:
+        return None, rec.pitch
+    return sensor_attitude(rec.roll - params["roll_offset"], rec.pitch, -params["attitude_misalignment"])
+
+
 def recorded_roll(rec, params):
-    """The glider's roll as recorded: m_roll less roll_offset (the attitude sensor's reading with the glider
-    level); None without a roll record."""
-    return None if rec.roll is None else rec.roll - params["roll_offset"]
+    """The glider's roll as recorded (hull_attitude's); None without a roll record."""
+    return hull_attitude(rec, params)[0]
 
 
 def start_attitude(rec, params):
-    """heading0 and roll0: the recorded heading and roll at the first sample (0 where not recorded)."""
-    roll = recorded_roll(rec, params)
-    return dict(heading0=float(rec.heading[0]) if rec.heading is not None else 0.0,
+    """heading0, theta0 and roll0: the recorded heading and the hull's pitch and roll (hull_attitude) at the
+    first sample (heading and roll 0 where not recorded)."""
+    roll, pitch = hull_attitude(rec, params)
+    return dict(heading0=float(rec.heading[0]) if rec.heading is not None else 0.0, theta0=float(pitch[0]),
                 roll0=float(roll[0]) if roll is not None else 0.0)
 
 
@@ -232,7 +265,7 @@ class Replayer:
         u = inputs(rec, p)
         check_tank(rec, p, u)
         limits = steering_limits(p, u)
-        start = dict(flown_parameters(p), **limits, x0=0.0, z0=float(rec.depth[0]), theta0=float(rec.pitch[0]),
+        start = dict(flown_parameters(p), **limits, x0=0.0, z0=float(rec.depth[0]),
                      U0=0.0, W0=0.0, Q0=0.0, **start_attitude(rec, p))
         if in_the_plane(rec):
             start.update(ASYMMETRY)

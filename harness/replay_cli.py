@@ -36,7 +36,8 @@ def calibrate_arguments(p):
                                  "lateral names (K_MY_delta, K_MY, K_R, ...) are fitted on the heading rate and roll")
     p.add_argument("--lateral", action="store_true",
                    help="after the longitudinal fit, fit the rudder and the lateral coefficients on the heading rate "
-                        "and the roll (default set K_MY_delta,K_MY,fin_offset,K_MR,K_MR_delta,roll_offset,K_MY_alpha)")
+                        "and the roll (default set K_MY_delta,K_MY,fin_offset,K_MR,K_MR_delta,roll_offset,K_MY_alpha,"
+                        "attitude_misalignment)")
     p.add_argument("--train", metavar="T0:T1", help="fit on the samples between these times, s since each "
                                                     "recording's first (default: the whole recording)")
     p.add_argument("--output", type=output_file, help="the parameter file to write: a new file, or one calibrate "

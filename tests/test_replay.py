@@ -15,7 +15,7 @@ from harness.calibrate import CalibrationError, calibrate, default_fit
 from harness.errors import UsageError
 from harness.first_guess import first_guess
 from harness.recordings import RecordingError, load_recording, write_csv
-from harness.replay import VEHICLE, Replayer, displaced_volume, glider
+from harness.replay import VEHICLE, Replayer, displaced_volume, glider, hull_attitude
 from harness.vehicles import load_vehicle, vehicle_names
 
 REPO = Path(__file__).resolve().parent.parent
@@ -95,7 +95,11 @@ def test_replay_writes_recorded_and_simulated_series_and_the_rms_table(amadeus, 
         assert name in table.dtype.names
     assert len(table) == len(amadeus.time) and table["time"][0] == 0
     np.testing.assert_allclose(table["depth_recorded"], amadeus.depth, rtol=1e-9)
-    assert table["depth"][0] == table["depth_recorded"][0] and table["pitch"][0] == table["pitch_recorded"][0]
+    assert table["depth"][0] == table["depth_recorded"][0]
+    # theta0: the hull's pitch the turned attitude sensor's first reading means (the vehicle's attitude_misalignment)
+    hull_pitch = float(hull_attitude(amadeus, glider())[1][0])
+    assert table["pitch"][0] == pytest.approx(hull_pitch, abs=1e-9)
+    assert abs(hull_pitch - table["pitch_recorded"][0]) > 1e-4
     assert table["heading"][0] == pytest.approx(table["heading_recorded"][0], abs=1e-12)  # heading0
     assert table["roll"][0] == pytest.approx(table["roll_recorded"][0], abs=1e-12)  # roll0, less the sensor's offset
     np.testing.assert_allclose(table["rudder_angle"], amadeus.fin - VEHICLE["fin_offset"], atol=1e-9)
@@ -604,15 +608,18 @@ def test_sweep_takes_its_base_parameters_from_a_file(tmp_path):
 
 def synthetic_3d(rec, truth):
     """The recording's pump, battery and fin (its heading and roll only as the start), with the depth, pitch,
-    heading and roll the FMU flew with the parameters `truth` (the roll as a sensor reading roll_offset when
-    level would record it); the pressure consistent with the flown depth by flying again."""
+    heading and roll the FMU flew with the parameters `truth` (the roll and pitch as an attitude sensor turned
+    by attitude_misalignment about the hull's vertical axis reads them, its roll reading roll_offset when
+    level); the pressure consistent with the flown depth by flying again."""
+    from harness.replay import sensor_attitude
     rec = replace(rec, navigation=None, battery_roll=None)
     replayer = Replayer()
     try:
         for _ in range(5):
             flown = replayer.fly(rec, glider(truth))
-            rec = replace(rec, source="synthetic", depth=flown["z"], pitch=flown["theta"], pressure=None,
-                          heading=np.mod(flown["heading"], 2 * math.pi), roll=flown["roll"] + truth["roll_offset"])
+            roll, pitch = sensor_attitude(flown["roll"], flown["theta"], truth["attitude_misalignment"])
+            rec = replace(rec, source="synthetic", depth=flown["z"], pitch=pitch, pressure=None,
+                          heading=np.mod(flown["heading"], 2 * math.pi), roll=roll + truth["roll_offset"])
     finally:
         replayer.close()
     return rec
@@ -620,14 +627,16 @@ def synthetic_3d(rec, truth):
 
 def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_flew(short):
     """The recorded fin schedule flown with known lateral coefficients, fin offset, attitude-sensor offset and
-    asymmetry (the lift's roll and yaw moments): calibrate's default lateral set with K_MR_alpha, from the
-    vehicle's values (K_MR_alpha 0), finds them again (K_delta follows K_MY_delta as one rudder does)."""
+    mounting (its frame turned by 1.5 deg about the vertical) and asymmetry (the lift's roll and yaw moments):
+    calibrate's default lateral set with K_MR_alpha, from the vehicle's values (K_MR_alpha and the mounting 0),
+    finds them again (K_delta follows K_MY_delta as one rudder does)."""
     from harness.calibrate import DEFAULT_LATERAL
-    start = glider()
+    start = glider(dict(attitude_misalignment=0.0))
     truth = dict(start, K_MY_delta=1.05, K_MY=42.0, fin_offset=0.02, K_MR=7.5, K_MR_delta=-0.45, roll_offset=0.04,
-                 K_MY_alpha=-0.3, K_MR_alpha=-6.0)
+                 K_MY_alpha=-0.3, K_MR_alpha=-6.0, attitude_misalignment=0.026)
     truth["K_delta"] = start["K_delta"] * truth["K_MY_delta"] / start["K_MY_delta"]
-    assert start["K_MR_alpha"] == 0.0 and start["K_MY_alpha"] != truth["K_MY_alpha"]
+    assert start["K_MR_alpha"] == 0.0
+    assert start["K_MY_alpha"] != truth["K_MY_alpha"] and "attitude_misalignment" in DEFAULT_LATERAL
     rec = synthetic_3d(short, truth)
     rate = np.degrees(np.gradient(np.unwrap(rec.heading), rec.time))
     assert np.ptp(rate[rec.glides()]) > 1.0 and np.ptp(np.degrees(rec.roll)) > 2.0  # it turns and rolls
@@ -639,6 +648,80 @@ def test_the_lateral_fit_recovers_the_rudder_and_lateral_coefficients_the_fmu_fl
     assert report["heading_rate_rms"] < 1e-3 * report["start_heading_rate_rms"]
     assert report["longitudinal"].startswith("held at the start")
     assert all(fitted[n] == start[n] for n in ("K_D0", "ballast_density", "z_CB_h", "K_R"))
+
+
+def rotation(axis, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    k, i, j = axis, (axis + 1) % 3, (axis + 2) % 3
+    m = np.eye(3)
+    m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+    return m
+
+
+def euler_zyx(m):
+    """(roll, pitch, yaw) of a rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    return math.atan2(m[2, 1], m[2, 2]), -math.asin(m[2, 0]), math.atan2(m[1, 0], m[0, 0])
+
+
+def test_the_attitude_sensor_turned_about_the_vertical_reads_the_roll_and_pitch_of_its_rotated_frame():
+    """sensor_attitude against the Euler ZYX angles of the rotation matrix R_body Rz(eps) (Rx, Ry, Rz built
+    here apart), on attitudes a glider flies and a few beyond; its inverse (-eps) gives the hull's back; to
+    first order in eps the roll reads roll + eps tan(pitch) (in the attitude, roll cos eps + pitch sin eps); eps 0
+    returns its arguments to the bit."""
+    from harness.replay import sensor_attitude
+    rng = np.random.default_rng(16)
+    for _ in range(200):
+        roll, pitch, yaw = rng.uniform(-0.8, 0.8), rng.uniform(-1.2, 1.2), rng.uniform(-math.pi, math.pi)
+        eps = rng.uniform(-0.2, 0.2)
+        body = rotation(2, yaw) @ rotation(1, pitch) @ rotation(0, roll)
+        expected = euler_zyx(body @ rotation(2, eps))
+        measured = sensor_attitude(np.array([roll]), np.array([pitch]), eps)
+        assert float(measured[0][0]) == pytest.approx(expected[0], abs=1e-12)
+        assert float(measured[1][0]) == pytest.approx(expected[1], abs=1e-12)
+        back = sensor_attitude(measured[0], measured[1], -eps)
+        assert float(back[0][0]) == pytest.approx(roll, abs=1e-12)
+        assert float(back[1][0]) == pytest.approx(pitch, abs=1e-12)
+    roll, pitch, eps = 0.01, 0.45, 0.026  # a glide: to first order in eps the roll reads roll + eps tan(pitch)
+    reading = float(sensor_attitude(roll, pitch, eps)[0])
+    assert abs(reading - (roll + eps * math.tan(pitch))) < eps ** 2 < abs(reading - (roll + eps * pitch))
+    roll, pitch = 1e-3, 2e-3  # and to first order in the attitude roll cos(eps) + pitch sin(eps)
+    assert float(sensor_attitude(roll, pitch, eps)[0]) == pytest.approx(roll * math.cos(eps) + pitch * math.sin(eps),
+                                                                       abs=1e-8)
+    a, b = np.array([0.1, -0.2]), np.array([0.3, 0.4])
+    same = sensor_attitude(a, b, 0.0)
+    assert same[0] is a and same[1] is b
+
+
+def test_the_replay_starts_and_scores_the_hulls_attitude_the_sensors_reading_means(short):
+    """With attitude_misalignment 0 the recorded roll is m_roll less roll_offset and the start pitch m_pitch, to
+    the bit; with a turned sensor the flight starts from the hull attitude that, read through the sensor, is
+    the first recorded sample, and the scored roll is that inversion at every sample."""
+    from harness.replay import sensor_attitude, start_attitude
+    rec = replace(short, navigation=None)
+    level = glider(dict(attitude_misalignment=0.0))
+    start = start_attitude(rec, level)
+    assert start["theta0"] == float(rec.pitch[0]) and start["roll0"] == float(rec.roll[0] - level["roll_offset"])
+    turned = glider(dict(attitude_misalignment=0.03))
+    with pytest.raises(UsageError, match=r"^the parameters: attitude_misalignment = 0\.3 rad is outside "
+                                         r"\[-0\.2, 0\.2\] rad"):
+        glider(dict(attitude_misalignment=0.3))
+    replayer = Replayer()
+    try:
+        plain = replayer.fly(rec, level)
+        np.testing.assert_array_equal(plain["roll_recorded"], rec.roll - level["roll_offset"])
+        assert plain["theta"][0] == rec.pitch[0]
+        flown = replayer.fly(rec, turned)
+    finally:
+        replayer.close()
+    roll, pitch = sensor_attitude(flown["roll"][:1], flown["theta"][:1], 0.03)
+    assert float(roll[0]) + turned["roll_offset"] == pytest.approx(rec.roll[0], abs=1e-12)
+    assert float(pitch[0]) == pytest.approx(rec.pitch[0], abs=1e-12)
+    assert abs(flown["roll"][0] - plain["roll"][0]) > 0.01 * abs(rec.pitch[0])  # the start moved: eps pitch
+    hull_roll, hull_pitch = hull_attitude(rec, turned)
+    np.testing.assert_array_equal(flown["roll_recorded"], hull_roll)
+    roll, pitch = sensor_attitude(hull_roll, hull_pitch, 0.03)
+    np.testing.assert_allclose(roll + turned["roll_offset"], rec.roll, atol=1e-12)
+    np.testing.assert_allclose(pitch, rec.pitch, atol=1e-12)
 
 
 def test_a_recording_in_the_plane_flies_an_asymmetric_glider_in_the_plane(short):
@@ -673,12 +756,14 @@ def test_the_default_lateral_set_is_what_the_recording_steers_and_records(short)
     without a roll record no roll parameters; naming them is refused in one line, before any flight."""
     from harness.calibrate import default_lateral
     assert default_lateral([short]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "roll_offset",
-                                        "K_MY_alpha")
+                                        "K_MY_alpha", "attitude_misalignment")
     rolled = replace(short, fin=None, battery_roll=np.zeros_like(short.time))
-    assert default_lateral([rolled]) == ("K_MY", "K_MR", "roll_offset", "K_MY_alpha")
+    assert default_lateral([rolled]) == ("K_MY", "K_MR", "roll_offset", "K_MY_alpha", "attitude_misalignment")
     assert default_lateral([replace(short, roll=None)]) == ("K_MY_delta", "K_MY", "fin_offset", "K_MY_alpha")
     with pytest.raises(CalibrationError, match=r"^short has no fin record: K_MY_delta, fin_offset cannot be fitted$"):
         calibrate(rolled, ("K_MY_delta", "fin_offset", "K_MY"), params=glider())
+    with pytest.raises(CalibrationError, match=r"^short has no roll record: attitude_misalignment cannot be fitted$"):
+        calibrate(replace(short, roll=None), ("K_MY", "attitude_misalignment"), params=glider())
     with pytest.raises(CalibrationError, match=r"^short has no heading record: the lateral fit \(K_MY\) needs"):
         calibrate(replace(short, heading=None), ("K_MY",), params=glider())
 
