@@ -47,7 +47,14 @@ def test_scipy_baseline_is_the_same_model(fmu):
     assert theirs.success
     for i, name in enumerate(("x", "z", "theta")):
         np.testing.assert_allclose(theirs.y[i], ours[name], rtol=0, atol=1e-7, err_msg=name)
-    np.testing.assert_allclose(theirs.y[6], ours["tank_mass"], rtol=0, atol=1e-9)
+    # solve_ivp steps across the pump's switching points (the clip's kinks): its tank is off by a few 1e-9 kg
+    # there, by how much depending on SciPy's version; the reference that locates them is not
+    np.testing.assert_allclose(theirs.y[6], ours["tank_mass"], rtol=0, atol=1e-8)
+    _, located = scipy_baseline.fly_kinks_located(schedule, 1200, [t for t, _ in schedule.corners(1200)],
+                                                  rtol=1e-11, atol=1e-11)
+    for i, name in enumerate(("x", "z", "theta")):
+        np.testing.assert_allclose(located[:, i], ours[name], rtol=0, atol=1e-9, err_msg=name)
+    np.testing.assert_allclose(located[:, 6], ours["tank_mass"], rtol=0, atol=1e-11)
 
 
 def test_the_kinks_located_reference_is_the_same_model_and_converged(fmu):
