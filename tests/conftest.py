@@ -26,8 +26,20 @@ def one_line_error(run, status, *words):
     assert "Traceback" not in run.stderr + run.stdout
 
 
-@pytest.fixture(scope="session")
-def fmu():
-    """Build the FMU from the current sources once per test session."""
+def build():
     subprocess.run(["bash", str(REPO / "build.sh")], check=True, cwd=REPO, capture_output=True)
+
+
+def pytest_configure(config):
+    """A run on workers (pytest-xdist, pyproject.toml) builds the FMUs once, here in its controller, before any
+    worker starts: build.sh clears the folders that the tests read, so no worker may build while others run."""
+    if not hasattr(config, "workerinput") and getattr(config.option, "numprocesses", None):
+        build()
+
+
+@pytest.fixture(scope="session")
+def fmu(request):
+    """The FMUs built from the current sources once per test run (by pytest_configure on workers)."""
+    if not hasattr(request.config, "workerinput"):  # no workers (-n 0, -p no:xdist): this session is the run
+        build()
     return FMU

@@ -6,6 +6,7 @@ import hashlib
 import html
 import os
 import re
+import shutil
 import subprocess
 import zipfile
 
@@ -73,13 +74,31 @@ def test_model_png_is_a_picture_at_the_fmu_root(fmu, tmp_path, name):
     assert picture.shape[:2] == (360, 600) and picture.std() > 0.05  # a drawing, not a blank
 
 
-def test_two_builds_of_one_commit_are_the_same_bytes(fmu):
-    def digests():
-        return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted((REPO / "build").glob("*.fmu"))}
+def test_two_builds_of_one_commit_are_the_same_bytes(fmu, tmp_path):
+    """A second build, in another checkout of this one's commit and working tree (beside, not over, the build
+    that the other tests read), is the same bytes."""
+    def git(*args, where=REPO):
+        return subprocess.run(["git", "-C", str(where), *args], check=True, capture_output=True, text=True).stdout
 
-    before = digests()
-    subprocess.run(["bash", str(REPO / "build.sh")], check=True, cwd=REPO, capture_output=True)
-    assert digests() == before and len(before) == 2
+    def digests(root):
+        return {p.relative_to(root).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+                for p in sorted((root / "build").glob("**/*.fmu"))}
+
+    copy = tmp_path / "checkout"
+    git("clone", "--quiet", "--shared", "--no-checkout", str(REPO), str(copy))
+    git("checkout", "--quiet", "--detach", git("rev-parse", "HEAD").strip(), where=copy)
+    for name in git("ls-files", "--modified", "--others", "--exclude-standard", "-z").split("\0"):
+        if name and (REPO / name).is_file():  # the working tree as it is here: a build of uncommitted work too
+            (copy / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(REPO / name, copy / name)
+    for name in git("ls-files", "--deleted", "-z").split("\0"):
+        if name:
+            (copy / name).unlink()
+    subprocess.run(["bash", str(copy / "build.sh")], check=True, cwd=copy, capture_output=True)
+    ours = digests(REPO)
+    assert digests(copy) == ours
+    assert {"build/Glider.fmu", "build/BallastController.fmu", "build/fmi3/Glider.fmu",
+            "build/fmi3/BallastController.fmu"} <= set(ours)  # and the cross-check tree's copies
 
 
 def test_the_glider_documentation_tells_model_exchange_users_to_take_an_implicit_solver(fmu):
