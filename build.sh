@@ -75,12 +75,17 @@ build_fmu() {
     # The C variable table is generated from modelDescription.xml, never written by hand.
     "$PYTHON" fmu_src/generate_variables.py "$description" "$stage/sources/model_variables.h"
     cp "$@" "$stage/sources/"
-    local platform folder toolchain
+    # The platforms' binaries compile side by side (one compiler each); any that fails fails the build.
+    local platform folder toolchain jobs=()
     for platform in $PLATFORMS; do
         folder=${platform%%:*} toolchain=${platform##*:}
         mkdir -p "$stage/binaries/$folder"
-        compile_binary "$toolchain" "$stage/sources" "$stage/binaries/$folder/$name.$(library_suffix "$toolchain")"
+        compile_binary "$toolchain" "$stage/sources" "$stage/binaries/$folder/$name.$(library_suffix "$toolchain")" &
+        jobs+=($!)
     done
+    local job failed=0
+    for job in "${jobs[@]}"; do wait "$job" || failed=1; done
+    [ "$failed" = 0 ] || { echo "build.sh: $name did not compile (above)" >&2; exit 1; }
     local pages=() page
     for page in "${DOC_PAGES[@]}"; do
         case $page in --*) pages+=("$page") ;; *) pages+=(--page "$page") ;; esac
