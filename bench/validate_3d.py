@@ -1,6 +1,9 @@
 """The FMU in three dimensions against a real Slocum: heading, roll and the track (issue 16's and 17's targets).
 
-On amadeus-2014-204-05-000 (the README's sample recording, the shallow Slocum):
+On amadeus-2014-204-05-000 (the README's sample recording, the shallow Slocum), or with --recording sebastian
+on sebastian-2014-204-05-000 (a second shallow Slocum of the same deployment, its lateral fit started from the
+vehicle file's values, which were fitted on amadeus: from the FMU's own lateral defaults its fit ends in a local
+minimum and calibrate refuses it):
 
 - the 2-D model: the recording without its fin, heading, roll and navigation (the FMU stays in its plane),
   first replay (the vehicle and the first guess from the whole recording, every glide) and calibrated on
@@ -18,7 +21,7 @@ On amadeus-2014-204-05-000 (the README's sample recording, the shallow Slocum):
   current and with the glider's own current estimate (m_water_vx/vy), the heading held to the record
   (harness.navigation).
 
-Usage: python3 bench/validate_3d.py [--train SECONDS] [--output FILE.json]
+Usage: python3 bench/validate_3d.py [--recording {amadeus,sebastian}] [--train SECONDS] [--output FILE.json]
 Rates are 31 s smoothing of the unwrapped heading (harness.replay.heading_rate), as the targets say.
 """
 
@@ -43,6 +46,9 @@ from harness.replay import Replayer, glider, heading_rate, rms, scores  # noqa: 
 from harness.vehicles import load_vehicle  # noqa: E402
 
 RECORDING = REPO / "recordings" / "amadeus-2014-204-05-000.[de]bd"
+# name: (recording, its default training time (s), the lateral fit's start: the FMU's defaults or the vehicle file's)
+CASES = {"amadeus": (RECORDING, 2000.0, "fmu"),
+         "sebastian": (REPO / "recordings" / "sebastian-2014-204-05-000.[de]bd", 2010.0, "vehicle")}
 VEHICLE = "shallow-slocum"
 # the lateral fit's start: the FMU's defaults for these (modelDescription.xml), the offsets 0
 FMU_DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "K_MR", "K_MR_delta", "K_delta", "K_MY_alpha", "K_MR_alpha")
@@ -82,10 +88,17 @@ def fmu_defaults(names):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--train", type=float, default=2000.0, help="calibrate on 0..TRAIN s (default 2000)")
-    parser.add_argument("--output", type=Path, default=REPO / "out" / "validation-3d.json")
+    parser.add_argument("--recording", choices=sorted(CASES), default="amadeus")
+    parser.add_argument("--train", type=float, help="calibrate on 0..TRAIN s (default 2000 on amadeus, 2010 on "
+                                                    "sebastian: its first half)")
+    parser.add_argument("--output", type=Path, help="default out/validation-3d.json (out/validation-3d-sebastian.json)")
     args = parser.parse_args(argv)
-    rec = load_recording(RECORDING)
+    recording, default_train, lateral_start = CASES[args.recording]
+    args.train = default_train if args.train is None else args.train
+    if args.output is None:
+        args.output = REPO / "out" / ("validation-3d.json" if args.recording == "amadeus"
+                                      else f"validation-3d-{args.recording}.json")
+    rec = load_recording(recording)
     vehicle = glider(base=load_vehicle(VEHICLE))
     train = (0.0, args.train)
     train_mask = rec.glides() & rec.window(*train)
@@ -102,9 +115,11 @@ def main(argv=None):
     print("2-D:", result["2-D first replay (all glides)"], result["2-D calibrated, predicting"], flush=True)
 
     result["3-D first replay with the vehicle file (all glides)"] = glides_row(rec, fly(rec, first))
-    start = dict(first, **fmu_defaults(FMU_DEFAULT_LATERAL), fin_offset=0.0, roll_offset=0.0,
-                 attitude_misalignment=0.0)
-    result["3-D first replay with the FMU's lateral defaults (all glides)"] = glides_row(rec, fly(rec, start))
+    fmu_start = dict(first, **fmu_defaults(FMU_DEFAULT_LATERAL), fin_offset=0.0, roll_offset=0.0,
+                     attitude_misalignment=0.0)
+    result["3-D first replay with the FMU's lateral defaults (all glides)"] = glides_row(rec, fly(rec, fmu_start))
+    start = fmu_start if lateral_start == "fmu" else dict(first)
+    result["lateral fit's start"] = "the FMU's lateral defaults" if lateral_start == "fmu" else "the vehicle file's"
     masks = training_masks([rec], train)
     start.update(first_guess([rec], vehicle, masks)[0])
     started = time.perf_counter()

@@ -298,11 +298,15 @@ def _lateral_residuals(rec, mask, flown, targets, p):
 
 
 # what each fit compares: (residual parts' names, their units), the recording's targets and the residuals
+# and what the first part is measured against: a glider that never moves it (no model at all), with the
+# factor and unit it is said in
 LONGITUDINAL_STAGE = dict(label="", optional=OPTIONAL, parts=(("depth_rate_rms", RATE_UNIT), ("pitch_rms", PITCH_UNIT)),
-                          targets=_longitudinal_targets, residuals=_longitudinal_residuals)
+                          targets=_longitudinal_targets, residuals=_longitudinal_residuals,
+                          no_model=("depth rate", "a glider that holds its depth", 100.0, "cm/s"))
 LATERAL_STAGE = dict(label="the lateral fit: ", optional=LATERAL_OPTIONAL,
                      parts=(("heading_rate_rms", HEADING_RATE_UNIT), ("roll_rms", ROLL_UNIT)),
-                     targets=_lateral_targets, residuals=_lateral_residuals)
+                     targets=_lateral_targets, residuals=_lateral_residuals,
+                     no_model=("heading rate", "a glider that holds its heading", math.degrees(1.0), "deg/s"))
 
 
 def with_rudder(p, fit, start):
@@ -384,6 +388,16 @@ def _fit(recs, masks, fit, start, replayer, flights, max_flights, progress, stag
     problems = []
     if not final @ final < initial @ initial:
         problems.append(f"the fit did not improve on its start (RMS {math.sqrt(np.mean(initial ** 2)):.4g})")
+        undetermined = list(fit)
+    # A fit that ends farther from the record than no model at all is a start far from the glider's or a local
+    # minimum, not a result (seen: sebastian-2014-204-05-000's lateral fit from the paper glider's lateral defaults)
+    what, still, factor, unit = stage["no_model"]
+    ended = part_rms(final, targets, 0, stage["parts"][0][1])
+    none = rms(np.concatenate([target[0] for _, _, target in targets]))
+    if not ended < none:
+        problems.append(f"it ended farther from the record than {still} ({what} RMS {ended * factor:.3g} {unit} "
+                        f"against {none * factor:.3g}: start from a vehicle's or a parameter file's values, "
+                        f"--vehicle or --params)")
         undetermined = list(fit)
     if at_bound:
         problems.append(f"{', '.join(at_bound)} ended on {'a bound' if len(at_bound) == 1 else 'bounds'}")

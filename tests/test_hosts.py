@@ -87,12 +87,13 @@ def test_two_builds_of_one_commit_are_the_same_bytes(fmu, tmp_path):
     copy = tmp_path / "checkout"
     git("clone", "--quiet", "--shared", "--no-checkout", str(REPO), str(copy))
     git("checkout", "--quiet", "--detach", git("rev-parse", "HEAD").strip(), where=copy)
-    for name in git("ls-files", "--modified", "--others", "--exclude-standard", "-z").split("\0"):
-        if name and (REPO / name).is_file():  # the working tree as it is here: a build of uncommitted work too
+    # the working tree as it is here (staged or not, and new files): a build of uncommitted work too
+    changed = git("diff", "--name-only", "-z", "HEAD") + git("ls-files", "--others", "--exclude-standard", "-z")
+    for name in filter(None, changed.split("\0")):
+        if (REPO / name).is_file():
             (copy / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(REPO / name, copy / name)
-    for name in git("ls-files", "--deleted", "-z").split("\0"):
-        if name:
+        elif (copy / name).exists():
             (copy / name).unlink()
     subprocess.run(["bash", str(copy / "build.sh")], check=True, cwd=copy, capture_output=True)
     ours = digests(REPO)
