@@ -127,6 +127,27 @@ def test_the_integrator_lands_on_every_kink_of_two_rate_limits(tmp_path):
         assert plain > 20 * error, (tol, plain, error)
 
 
+def test_a_turns_track_is_integrated_by_quadrature_in_long_steps(tmp_path):
+    """tests/c/ode_quadrature.c: a heading turned at a held rate (two arcs, a corner between them), the
+    track x' = V cos(psi), y' = V sin(psi) beside a stiff decay that hands the flight to the Rosenbrock
+    method, against the exact arcs. The heading and the track are quadrature unknowns (no other rate
+    depends on them): Lobatto's rule over each Rosenbrock step, held to the absolute tolerance, keeps
+    the track within a hundredth of the tolerance in metres, in steps of seconds. ode.c before the
+    quadrature measured 2.8e-7 m at 1e-6 (the track's relative scale, 1e-6 of its size) in 1675 steps;
+    with it 3.2e-10 m in 204."""
+    import subprocess
+    repo = Path(__file__).resolve().parent.parent
+    exe = tmp_path / "ode_quadrature"
+    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-I", str(repo / "fmu_src/glider"),
+                    str(repo / "tests/c/ode_quadrature.c"), str(repo / "fmu_src/glider/ode.c"), "-o", str(exe), "-lm"],
+                   check=True)
+    for tol, most_steps in ((1e-5, 300), (1e-6, 400), (1e-7, 600), (1e-8, 800)):
+        out = subprocess.run([str(exe), repr(tol)], capture_output=True, text=True, check=True).stdout.split()
+        position, heading, steps, rosenbrock = float(out[0]), float(out[1]), int(out[2]), int(out[3])
+        assert position < 0.01 * tol and heading < 1e-12, (tol, out)
+        assert steps < most_steps and rosenbrock > steps / 2, (tol, out)
+
+
 def test_a_call_confined_to_the_subspace_takes_the_full_calls_steps_to_the_bit(tmp_path):
     """tests/c/ode_kinks.c subspace: the components from ODE_SUB_DIM on at 0 (their derivatives exact
     zeros), the second lag at rest (its switching functions keep their signs), the rest decaying

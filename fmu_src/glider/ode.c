@@ -74,6 +74,64 @@ static const double ROS_ERROR_WEIGHT = 100.0;
  * theirs (the full step was rejected twice at nearly every hand-over). */
 static const double ROS_FIRST_STEP = 0.4;
 
+/* ------------------------------------------------------------------ out of the plane */
+
+/* On a climb's hold a turning glider has a lightly damped roll-and-yaw mode (about -0.8 +- 4.7i per
+ * second): Dormand-Prince, its steps at the stability limit, keeps it alive at about the tolerance,
+ * and the Rosenbrock method that takes over must follow it in steps of a tenth of a second. So out of
+ * the plane the hand-over first lets Dormand-Prince fly DAMP_STEPS steps at DAMP_FACTOR of its
+ * stiff step, where the mode decays as it does in the water; the Rosenbrock method then steps over
+ * the hold. */
+static const int DAMP_STEPS = 10;
+static const double DAMP_FACTOR = 0.7;
+
+/* Lobatto's 5-point rule (order 8) for the quadrature unknowns over a Rosenbrock step: its nodes on
+ * [0, 1], LOBATTO_A[k][l] the integral from 0 to node k of the Lagrange polynomial of node l (the last
+ * row the rule's weights), LOBATTO_MONO[j][l] that polynomial's coefficient of theta^j. */
+static const double LOBATTO_NODES[5] = {0.0, 0.17267316464601143, 0.5, 0.8273268353539885, 1.0};
+static const double LOBATTO_A[5][5] = {
+    {0, 0, 0, 0, 0},
+    {0.067728432186156901, 0.11974476934341169, -0.021735721866558113, 0.010635824225415492, -0.0037001392424145306},
+    {0.040625000000000001, 0.30318418332304276, 0.17777777777777778, -0.030961961100820556, 0.0093749999999999997},
+    {0.053700139242414534, 0.26158639799680672, 0.37729127742211366, 0.15247745287881054, -0.017728432186156898},
+    {0.05, 0.2722222222222222, 0.35555555555555557, 0.2722222222222222, 0.05},
+};
+static const double LOBATTO_MONO[5][5] = {
+    {1, 0, 0, 0, 0},
+    {-10, 13.51300497744848, -5.333333333333333, 2.8203283558848535, -1},
+    {30, -56.872348265678774, 42.666666666666664, -24.794318400987894, 9},
+    {-35, 76.026009954896963, -74.666666666666671, 54.640656711769708, -21},
+    {14, -32.666666666666664, 37.333333333333336, -32.666666666666664, 14},
+};
+/* The error estimate, from the rate's interpolants of three degrees on the step's nodes: the quartic
+ * through all five (the rule's), the cubic through 0, a, b, 1 and the quadratic through 0, 1/2, 1.
+ * LOBATTO_E4[k][l] (LOBATTO_E3) is the integral from 0 to k/8 of node l's Lagrange polynomial of the
+ * quartic less the cubic's (the cubic's less the quadratic's). The largest of the integrals' differences,
+ * d4 and d3, shrink as the terms of a convergent series in h: the quartic's error is taken as
+ * d4 (d4 / d3), the next term at their ratio (at most d4, the cubic's own error). Conservative: on a
+ * steady turn the track is 30 to 100 times closer than it asks (tests/c/ode_quadrature.c). */
+#define E_POINTS 8
+static const double LOBATTO_E4[E_POINTS][5] = {
+    {-0.0068318684895833336, 0.015941026475694446, -0.018218315972222222, 0.015941026475694446, -0.0068318684895833336},
+    {-0.0037760416666666667, 0.0088107638888888888, -0.010069444444444445, 0.0088107638888888888, -0.0037760416666666667},
+    {0.022961425781249999, -0.053576660156249997, 0.061230468750000003, -0.053576660156249997, 0.022961425781249999},
+    {0.066666666666666666, -0.15555555555555556, 0.17777777777777778, -0.15555555555555556, 0.066666666666666666},
+    {0.11037190755208333, -0.2575344509548611, 0.29432508680555558, -0.2575344509548611, 0.11037190755208333},
+    {0.13710937500000001, -0.31992187500000002, 0.36562499999999998, -0.31992187500000002, 0.13710937500000001},
+    {0.14016520182291667, -0.32705213758680557, 0.3737738715277778, -0.32705213758680557, 0.14016520182291667},
+    {0.13333333333333333, -0.31111111111111112, 0.35555555555555557, -0.31111111111111112, 0.13333333333333333},
+};
+static const double LOBATTO_E3[E_POINTS][5] = {
+    {-0.03167724609375, 0.05704393439473171, -0.028645833333333332, -0.0069137260613983788, 0.01019287109375},
+    {-0.1005859375, 0.18512443645254489, -0.10416666666666667, -0.0028327697858782294, 0.0224609375},
+    {-0.17523193359375, 0.33141187987376808, -0.2109375, 0.037728745126231936, 0.01702880859375},
+    {-0.234375, 0.45873973887859831, -0.33333333333333331, 0.124593594454735, -0.015625},
+    {-0.26702880859375, 0.54560458820710145, -0.45572916666666669, 0.25192145345956529, -0.07476806640625},
+    {-0.2724609375, 0.58616610311921158, -0.5625, 0.39820889688078842, -0.1494140625},
+    {-0.26019287109375, 0.59024705939473177, -0.63802083333333337, 0.5262893989386016, -0.21832275390625},
+    {-0.25, 0.58333333333333337, -0.66666666666666663, 0.58333333333333337, -0.25},
+};
+
 /* ------------------------------------------------------------------ shared */
 
 void ode_init(OdeSolver *s, double rtol, double atol) {
@@ -213,6 +271,29 @@ static void forward_jacobian(OdeSolver *s, int n, OdeRhs f, void *ctx, double t,
      * each operation on them a hundred times dearer. (In the plane they are last already.) */
     for (int k = 0; k < n_self_only; k++) s->w_active[n_active++] = self_only[k];
     s->w_n_active = n_active;
+    /* The quadrature unknowns, out of the plane only (the plane's steps stay the 2-D model's): add an
+     * unknown while the only rates that depend on it are other quadrature unknowns' (not its own);
+     * each added one's level is 1 + the highest of those its own rate depends on. */
+    memset(s->quadrature, 0, sizeof s->quadrature);
+    s->quadrature_sweeps = 0;
+    for (int changed = n == ODE_DIM; changed;) {  /* (in a reduced call the subspace's own x and z are not) */
+        changed = 0;
+        for (int j = 0; j < n; j++) {
+            int only = !s->quadrature[j];
+            for (int i = 0; i < n && only; i++)
+                if (s->jacobian[i][j] != 0.0 && (i == j || !s->quadrature[i])) only = 0;
+            if (only) s->quadrature[j] = 1, changed = 1;
+        }
+    }
+    for (int pass = 0; pass < n; pass++)  /* the levels: a longest path, at most n passes */
+        for (int i = 0; i < n; i++) {
+            if (!s->quadrature[i]) continue;
+            int level = 1;
+            for (int j = 0; j < n; j++)
+                if (s->quadrature[j] && s->jacobian[i][j] != 0.0 && s->quadrature[j] + 1 > level) level = s->quadrature[j] + 1;
+            s->quadrature[i] = (signed char)level;
+            if (level > s->quadrature_sweeps) s->quadrature_sweeps = level;
+        }
 }
 
 /* Factor W = I - h gamma J into s->w_lu; 0 if W is singular. Only the block of the unknowns f
@@ -279,7 +360,7 @@ static void solve(const OdeSolver *s, int n_all, double *b) {
 /* One ROS34PW2 step (Hairer and Wanner's form, Solving ODEs II, IV.7):
  * (I - h gamma J) k_i = h f(t + c_i h, y + sum_j A_ij k_j) + h J sum_j G_ij k_j + h^2 gamma_i f_t.
  * Returns the error norm, or NaN if W is singular. */
-static double ros34pw2_step(OdeSolver *s, int n, OdeRhs f, void *ctx, double t, double h, const double *y,
+static double ros34pw2_step(OdeSolver *s, int n, int lateral, OdeRhs f, void *ctx, double t, double h, const double *y,
                             const double *f0, const double *ft, double *ynew) {
     double k[STAGES][ODE_DIM], yt[ODE_DIM];
     if (s->w_h != h && !factor_w(s, h)) return NAN;
@@ -316,6 +397,7 @@ static double ros34pw2_step(OdeSolver *s, int n, OdeRhs f, void *ctx, double t, 
             e += (RB[st] - RB_EMBEDDED[st]) * k[st][i];
         }
         ynew[i] = y1;
+        if (lateral && s->quadrature[i]) continue;  /* their error: quadrature_step's */
         double r = e / error_scale(s, y[i], y1);
         err += r * r;
     }
@@ -347,6 +429,60 @@ static void hermite_form(int n, double h, const double *y0, const double *f0, co
         dense[3][i] = ydiff - h * f1[i] - bspl;
         dense[4][i] = 0.0;
     }
+}
+
+/* The quadrature unknowns over an accepted Rosenbrock step of the others: Lobatto's 5-point rule on
+ * the cubic Hermite interpolant of the others' step (the method's, third order), in one sweep per
+ * level (a level's rates are exact once the levels below are: the heading's first, then x' and y',
+ * which turn with it). Replaces their values in ynew and f_new (f at the final ynew), keeps their
+ * continuous extension, and returns their error ratio: the estimate (see LOBATTO_E4) against the
+ * absolute tolerance, weighted as the Rosenbrock method's, so that the track is held to about the
+ * tolerance in metres whatever its size (the relative scale of a position of 1 km is 1 mm). */
+static double quadrature_step(OdeSolver *s, OdeRhs f, void *ctx, double t, double h, const double *y,
+                              const double *f0, double *ynew, double *f_new) {
+    enum { n = ODE_DIM };
+    double node_y[5][ODE_DIM], rate[5][ODE_DIM];
+    memcpy(rate[0], f0, sizeof rate[0]);
+    memcpy(rate[4], f_new, sizeof rate[4]);
+    for (int k = 1; k < 4; k++) hermite(n, LOBATTO_NODES[k], h, y, f0, ynew, f_new, node_y[k]);
+    for (int sweep = 0; sweep < s->quadrature_sweeps; sweep++) {
+        if (sweep > 0) {
+            f(ctx, s->side, t + h, ynew, rate[4]);
+            s->rhs_evals++;
+        }
+        for (int k = 1; k < 4; k++) f(ctx, s->side, t + LOBATTO_NODES[k] * h, node_y[k], rate[k]);
+        s->rhs_evals += 3;
+        for (int i = 0; i < n; i++) {
+            if (!s->quadrature[i]) continue;
+            for (int k = 1; k < 4; k++)
+                node_y[k][i] = y[i] + h * (LOBATTO_A[k][0] * rate[0][i] + LOBATTO_A[k][1] * rate[1][i] + LOBATTO_A[k][2] * rate[2][i] +
+                                           LOBATTO_A[k][3] * rate[3][i] + LOBATTO_A[k][4] * rate[4][i]);
+            ynew[i] = y[i] + h * (LOBATTO_A[4][0] * rate[0][i] + LOBATTO_A[4][1] * rate[1][i] + LOBATTO_A[4][2] * rate[2][i] +
+                                  LOBATTO_A[4][3] * rate[3][i] + LOBATTO_A[4][4] * rate[4][i]);
+        }
+    }
+    /* f at the final ynew: the last sweep changed only the highest level, on which no rate depends */
+    memcpy(f_new, rate[4], sizeof rate[4]);
+    double worst = 0.0;
+    for (int i = 0; i < n; i++) {
+        if (!s->quadrature[i]) continue;
+        double d4 = 0.0, d3 = 0.0;
+        for (int k = 0; k < E_POINTS; k++) {
+            double e4 = 0.0, e3 = 0.0;
+            for (int l = 0; l < 5; l++) {
+                e4 += LOBATTO_E4[k][l] * rate[l][i];
+                e3 += LOBATTO_E3[k][l] * rate[l][i];
+            }
+            d4 = fmax(d4, fabs(e4));
+            d3 = fmax(d3, fabs(e3));
+        }
+        double r = h * (d4 < d3 ? d4 * (d4 / d3) : d4) / s->atol;
+        if (!(r <= worst)) worst = r;  /* NaN propagates */
+        for (int j = 0; j < 5; j++)
+            s->q_dense[j][i] = h * (LOBATTO_MONO[j][0] * rate[0][i] + LOBATTO_MONO[j][1] * rate[1][i] + LOBATTO_MONO[j][2] * rate[2][i] +
+                                    LOBATTO_MONO[j][3] * rate[3][i] + LOBATTO_MONO[j][4] * rate[4][i]) / (j + 1);
+    }
+    return ROS_ERROR_WEIGHT * worst;
 }
 
 /* The side of a switching function's zero that value is on. */
@@ -400,6 +536,10 @@ static void dense_output(const OdeSolver *s, int n, double t, double *out) {
     for (int i = 0; i < n; i++)
         out[i] = s->dense[0][i] + theta * (s->dense[1][i] + theta1 * (s->dense[2][i] + theta * (s->dense[3][i] +
                                                                                                  theta1 * s->dense[4][i])));
+    for (int i = 0; i < n && s->dense_quadrature; i++)
+        if (s->quadrature[i])
+            out[i] = s->dense[0][i] + theta * (s->q_dense[0][i] + theta * (s->q_dense[1][i] + theta * (s->q_dense[2][i] +
+                                               theta * (s->q_dense[3][i] + theta * s->q_dense[4][i]))));
 }
 
 /* ode_integrate over the first n unknowns and n_g switching functions: all, or the subspace's. Inline,
@@ -451,6 +591,12 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
         if (s->h <= 0.0) s->h = initial_step(s, n, f, ctx, t, y, f0, t_end - t);
     }
 
+    /* Out of the subspace (the glider out of its vertical plane): a rate past ODE_SUB_DIM is not 0 at the
+     * call's start. Only then do the damping before a hand-over and the quadrature unknowns apply, so
+     * that a full call that stays in the subspace takes the reduced call's steps, to the bit. */
+    int lateral = 0;
+    for (int i = ODE_SUB_DIM; i < n; i++)
+        if (f0[i] != 0.0) lateral = 1;
     int rejected_last = 0;
     int ft_valid = 0;  /* ft belongs to the current (t, y) */
     double t_switch = INFINITY;  /* a located kink ahead, to land on */
@@ -476,6 +622,7 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
         }
         double t_new = landing ? target : t + h;
         double err, h_lambda = 0.0, fac, log_err = 0.0;
+        int quadrature = 0;  /* this step's quadrature unknowns came from quadrature_step */
         if (s->method == ODE_DOPRI5) {
             err = dopri5_step(s, n, f, ctx, t, t_new, h, y, f0, ynew, f_new, &h_lambda, t_new > t_end ? s->dense : NULL);
             /* one log gives both powers of err the controller needs (pow is twice as dear as exp) */
@@ -500,7 +647,7 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
                 }
                 ft_valid = 1;
             }
-            err = ros34pw2_step(s, n, f, ctx, t, h, y, f0, ft, ynew);
+            err = ros34pw2_step(s, n, lateral, f, ctx, t, h, y, f0, ft, ynew);
             if (isfinite(err) && err <= 1.0) {
                 f(ctx, s->side, t_new, ynew, f_new);
                 s->rhs_evals++;
@@ -509,6 +656,18 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
             /* h_new = h * safety * err^(-1/3): the embedded solution is of order 2 */
             fac = isfinite(err) ? fmin(ROS_FAC_MAX, fmax(FAC_MIN, SAFETY * pow(fmax(err, 1e-10), -1.0 / 3.0)))
                                 : FAC_MIN;
+            quadrature = lateral && s->quadrature_sweeps > 0 && isfinite(err) && err <= 1.0;
+            if (quadrature) {
+                double err_q = quadrature_step(s, f, ctx, t, h, y, f0, ynew, f_new);
+                if (!isfinite(err_q) || !all_finite(ynew, n) || !all_finite(f_new, n)) {
+                    err = NAN;
+                    fac = FAC_MIN;
+                } else {
+                    /* the estimate is of order 6 in h */
+                    fac = fmin(fac, fmax(FAC_MIN, SAFETY * pow(fmax(err_q, 1e-10), -1.0 / 6.0)));
+                    if (err_q > err) err = err_q;
+                }
+            }
         }
         if (!isfinite(err) || err > 1.0) {  /* rejected, or NaN or infinity anywhere: retry smaller */
             s->h = h * (isfinite(err) ? fac : FAC_MIN);
@@ -547,6 +706,7 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
         }
         if (t_new > t_end) {  /* the call's last step: its continuous extension gives y(t_end) */
             if (s->method == ODE_ROS34PW2) hermite_form(n, h, y, f0, ynew, f_new, s->dense);
+            s->dense_quadrature = quadrature;
             s->dense_t0 = t;
             s->dense_h = h;
         }
@@ -580,10 +740,21 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
             } else if (!landing && ++s->nonstiff_votes >= NONSTIFF_VOTES) {
                 s->stiff_votes = 0;
             }
-            /* held by stability: the Rosenbrock method goes further */
-            if (s->stiff_votes >= STIFF_VOTES << (s->futile > 1 ? s->futile - 1 : 0)) {
-                s->method = ODE_ROS34PW2;
+            /* held by stability: the Rosenbrock method goes further; out of the plane after DAMP_STEPS
+             * steps below the stability limit */
+            int votes = STIFF_VOTES << (s->futile > 1 ? s->futile - 1 : 0);
+            if (s->damping > 0) {
+                s->stiff_votes = --s->damping == 0 ? votes : 0;
+                if (s->h > s->h_damp) s->h = s->h_damp;
+            } else if (lateral && s->stiff_votes >= votes) {
+                s->damping = DAMP_STEPS;
                 s->h_stiff = h;
+                s->h_damp = s->h = DAMP_FACTOR * h;
+                s->stiff_votes = 0;
+            }
+            if (s->stiff_votes >= votes) {
+                s->method = ODE_ROS34PW2;
+                if (!lateral) s->h_stiff = h;  /* else the step at which the damping began */
                 s->h_ros_max = 0.0;
                 s->h = ROS_FIRST_STEP * h;
                 s->stiff_votes = 0;
@@ -637,6 +808,11 @@ const char *ode_invalid(const OdeSolver *s) {
     if (s->dim != 0 && s->dim != ODE_DIM) return "its integrator is not this model's";
     if (s->method != ODE_DOPRI5 && s->method != ODE_ROS34PW2) return "its integrator is not this model's";
     if (s->futile < 0 || s->futile > FUTILE_MAX) return "its integrator memory is not this model's";
+    if (s->damping < 0 || s->damping > DAMP_STEPS || s->quadrature_sweeps < 0 || s->quadrature_sweeps > ODE_DIM ||
+        (s->dense_quadrature != 0 && s->dense_quadrature != 1))
+        return "its integrator memory is not this model's";
+    for (int i = 0; i < ODE_DIM; i++)
+        if (s->quadrature[i] < 0 || s->quadrature[i] > ODE_DIM) return "its integrator memory is not this model's";
     /* the dimensions of a call and of its Jacobian and last step: all, the subspace's, or 0 (none yet) */
     const int dims[] = {s->jacobian_n, s->ahead_n};
     for (unsigned i = 0; i < sizeof dims / sizeof dims[0]; i++)
@@ -651,7 +827,7 @@ const char *ode_invalid(const OdeSolver *s) {
         if (s->w_active[i] < 0 || s->w_active[i] >= ODE_DIM || s->w_passive[i] < 0 || s->w_passive[i] >= ODE_DIM)
             return "its integrator memory is not this model's";
     }
-    const double *scalars[] = {&s->h, &s->err_old, &s->err_old_beta, &s->h_stiff, &s->h_ros_max, &s->fsal_t, &s->w_h, &s->t_ahead,
+    const double *scalars[] = {&s->h, &s->err_old, &s->err_old_beta, &s->h_stiff, &s->h_ros_max, &s->h_damp, &s->fsal_t, &s->w_h, &s->t_ahead,
                                &s->dense_t0, &s->dense_h};
     for (unsigned i = 0; i < sizeof scalars / sizeof scalars[0]; i++)
         if (!isfinite(*scalars[i])) return "its integrator memory is not finite";
@@ -659,7 +835,7 @@ const char *ode_invalid(const OdeSolver *s) {
         if (!isfinite(s->y_ahead[i]) || !isfinite(s->fsal[i]) || !isfinite(s->w_inv_diag[i]))
             return "its integrator memory is not finite";
         for (int j = 0; j < 5; j++)
-            if (!isfinite(s->dense[j][i])) return "its integrator memory is not finite";
+            if (!isfinite(s->dense[j][i]) || !isfinite(s->q_dense[j][i])) return "its integrator memory is not finite";
         for (int j = 0; j < ODE_DIM; j++)
             if (!isfinite(s->jacobian[i][j]) || !isfinite(s->w_lu[i][j])) return "its integrator memory is not finite";
     }

@@ -21,6 +21,14 @@
  * from the step's continuous extension (Dormand-Prince's own of order 4; the cubic
  * Hermite interpolant, order 3, for the Rosenbrock method), so that a hold is crossed in
  * steps of minutes.
+ * Out of the subspace (the glider out of its vertical plane) two things change: the
+ * quadrature unknowns (those no other rate depends on: the track x, y, z and the heading,
+ * which only the track's rates depend on) leave the Rosenbrock method's error norm and are
+ * integrated over each of its steps by Lobatto's 5-point rule on the step's interpolant of
+ * the others, held to the absolute tolerance (a turning track is a circle, which an order 3
+ * method follows only in short steps); and Dormand-Prince flies a few steps below its
+ * stability limit before it hands over, so that a lightly damped mode it kept alive there
+ * decays as it does in the water.
  */
 #ifndef ODE_H
 #define ODE_H
@@ -76,6 +84,8 @@ typedef struct {
     double h_stiff;     /* the Dormand-Prince step when it went stiff */
     double h_ros_max;   /* the longest step of the Rosenbrock stretch under way */
     int futile;         /* Rosenbrock stretches in a row that stepped no further than Dormand-Prince */
+    int damping;        /* out of the plane: Dormand-Prince steps left, below its stability limit, before a hand-over */
+    double h_damp;      /* their step */
     double err_old;     /* previous accepted error norm, for the PI controller */
     double err_old_beta;/* err_old^beta, kept so that a step takes one pow() */
     long steps, rejected, rhs_evals, stiff_steps;
@@ -102,6 +112,15 @@ typedef struct {
     double w_inv_diag[ODE_DIM];
     signed char w_pivot[ODE_DIM], w_active[ODE_DIM], w_passive[ODE_DIM];
     int w_n_active;
+    /* The quadrature unknowns (out of the plane): those only other quadrature unknowns' rates depend on
+     * (x, y and z under water; then the heading, on which only x' and y' depend in still or steady
+     * water), from the Jacobian's pattern. quadrature[j]: 0 for the others, else 1 + the unknown's
+     * level (0: its rate depends on no quadrature unknown; the heading's, z's), and the sweeps a
+     * Rosenbrock step's quadrature needs (1 + the highest level; 0: none). */
+    signed char quadrature[ODE_DIM];
+    int quadrature_sweeps;
+    int dense_quadrature;               /* the continuous extension's quadrature unknowns are q_dense's */
+    double q_dense[5][ODE_DIM];         /* their theta^1 ... theta^5 coefficients */
     double w_h;                         /* the h of the factors; 0: none */
 } OdeSolver;
 
