@@ -167,3 +167,60 @@ def test_a_call_confined_to_the_subspace_takes_the_full_calls_steps_to_the_bit(t
         assert same == 1 and steps == steps_reduced, (tol, out)
         assert evaluations_reduced < evaluations, (tol, out)
         assert error < 10 * tol, (tol, out)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_a_rollback_in_a_turn_continues_the_flight_to_the_bit(fmu, version):
+    """Out of the plane the integrator keeps more between calls (a Rosenbrock step that ran past the
+    communication point, the track's quadrature polynomial, the damping count): an FMU state taken in a turn,
+    set again, or serialized into another instance, must continue exactly as the uninterrupted flight."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
+    from harness.fmu import BUILDS
+    path = str(BUILDS[version])
+    md = read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
+    folder = extract(path)
+
+    def started(name):
+        slave = (FMU2Slave if version == 2 else FMU3Slave)(guid=md.guid, unzipDirectory=folder,
+                                                            modelIdentifier="Glider", instanceName=name)
+        slave.instantiate()
+        if version == 2:
+            slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        commands = [vr["rudder_angle"], vr["battery_roll"], vr["current_east"]]
+        (slave.setReal if version == 2 else slave.setFloat64)(commands, [0.17, 0.2, 0.2])
+        return slave
+
+    def flown(slave, start, stop):
+        get = slave.getReal if version == 2 else slave.getFloat64
+        rows = []
+        for t in np.arange(start, stop, 1.0):
+            slave.doStep(float(t), 1.0)
+            rows.append(get(outputs))
+        return np.array(rows)
+
+    get_state = "getFMUstate" if version == 2 else "getFMUState"
+    set_state = "setFMUstate" if version == 2 else "setFMUState"
+    serialize = "serializeFMUstate" if version == 2 else "serializeFMUState"
+    deserialize = "deSerializeFMUstate" if version == 2 else "deserializeFMUState"
+    whole, first, other = started("whole"), started("first"), started("other")
+    try:
+        reference = flown(whole, 0, 300)
+        heading = [k for k, r in enumerate(outputs) if r == vr["heading"]][0]
+        assert abs(reference[-1, heading] - reference[0, heading]) > 2.0  # it turned by more than 100 degrees
+        flown(first, 0, 150)
+        saved = getattr(first, get_state)()
+        np.testing.assert_array_equal(flown(first, 150, 300), reference[150:])
+        getattr(first, set_state)(saved)
+        np.testing.assert_array_equal(flown(first, 150, 300), reference[150:])
+        getattr(other, set_state)(getattr(other, deserialize)(getattr(first, serialize)(saved)))
+        np.testing.assert_array_equal(flown(other, 150, 300), reference[150:])
+    finally:
+        for slave in (whole, first, other):
+            slave.terminate()
+            slave.freeInstance()
