@@ -486,6 +486,9 @@
     <!-- 136 --> <ScalarVariable name="K_MY_alpha" valueReference="135" causality="parameter" variability="fixed" description="yaw moment coefficient of the angle of attack: yaw moment K_MY_alpha alpha V^2, positive turning to starboard at a positive angle of attack (a glider's asymmetry: a bent fin, a fin set at a small incidence to the lift's flow; not in the paper: 0; docs/three-dimensions.md)">
       <Real unit="kg/rad" start="0"/>
     </ScalarVariable>
+    <!-- 137 --> <ScalarVariable name="current_pressure_gradient" valueReference="136" causality="parameter" variability="fixed" description="the share of the current's rate that is the water's own acceleration, whose pressure gradient pushes the displaced volume too: 1, a uniform current that changes in time (the force of the current's rate is -(M - rho v f) a_c); 0, a steady current that varies in space, which the glider crosses (a_c is then its rate along the glider's path, an ocean model's current at the glider's depth, and no pressure gradient goes with it: -M a_c); between, a mixture (docs/three-dimensions.md)">
+      <Real unit="1" min="0" max="1" start="1"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -194,7 +194,10 @@ def test_initial_unknowns_move_only_with_their_declared_knowns(fmu, which):
         base = slave.getReal([vr[n] for n in unknowns])
         for known in knowns:
             start = float(known.start)
-            slave.setReal([known.valueReference], [start * 1.01 if start else 0.01])
+            nudged = start * 1.01 if start else 0.01
+            if known.max is not None and nudged > float(known.max):  # within its range (a share of 1 at most)
+                nudged = start * 0.99
+            slave.setReal([known.valueReference], [nudged])
             changed = moved(base, slave.getReal([vr[n] for n in unknowns]), unknowns)
             slave.setReal([known.valueReference], [start])
             undeclared = {n for n in changed if initial[n] is not None and known.name not in initial[n]}

@@ -198,6 +198,30 @@ def test_an_accelerating_current_carries_a_neutral_glider_and_tilts_its_pendulum
     assert swinging["theta"].max() < 1e-9
 
 
+@pytest.mark.parametrize("share", [0.0, 0.5, 1.0])
+def test_a_current_crossed_in_space_pushes_only_what_its_pressure_gradient_share_says(fmu, share):
+    """current_pressure_gradient s: the share of the current's rate that is the water's own acceleration, whose
+    pressure gradient pushes the displaced volume too (1: a uniform current changing in time; 0: a steady current
+    that varies in space, crossed by the glider). A neutrally buoyant glider at rest, its CM at the CB, without
+    hydrodynamics, under a current ramped at a: over ground it moves s a t^2 / 2 and through the water it falls
+    behind at (1 - s) a t (s = 0: Newton's first law, no force acts on it over ground). With an added mass m_a
+    along the current, the water's share of the push is the glider's: x = (s + (1 - s) m_a / (M + m_a)) a t^2 / 2."""
+    a = 0.002
+    level = dict(NO_HYDRODYNAMICS, x_CB_h=0.0, z_CB_h=0.0, x_CB_tank_empty=0.0, x_CB_tank_full=0.0, U0=0.0, W0=0.0,
+                 theta0=0.0, current_pressure_gradient=share)
+    current = dict(ballast_mass=NEUTRAL, current_north=ramp(0.0, a))
+    r = flight(fmu, 200, 10.0, level, current, ("x", "y", "z", "speed", "U", "theta"))
+    t = r["time"]
+    np.testing.assert_allclose(r["x"], share * 0.5 * a * t ** 2, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(r["U"], -(1.0 - share) * a * t, rtol=0, atol=1e-12)
+    assert np.max(np.abs(r["y"])) < 1e-12 and np.max(np.abs(r["theta"])) < 1e-12 and np.max(np.abs(r["z"])) < 1e-9
+    added = 20.0
+    M = P["m_h"] + NEUTRAL
+    dragged = flight(fmu, 200, 10.0, dict(level, added_mass_U=added), current, ("x",))
+    np.testing.assert_allclose(dragged["x"], (share + (1.0 - share) * added / (M + added)) * 0.5 * a * t ** 2,
+                               rtol=0, atol=1e-9)
+
+
 def test_signs_nosed_down_it_dives_positive_rudder_turns_to_starboard_battery_roll_rolls_starboard_down(fmu):
     dive = flight(fmu, 30, 1.0, dict(theta0=-0.3, U0=0.3, W0=0.0), dict(ballast_mass=NEUTRAL), ("z", "x"))
     assert np.all(np.diff(dive["z"]) > 0) and dive["x"][-1] > 1.0

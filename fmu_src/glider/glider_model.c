@@ -106,6 +106,7 @@ static void params_from_values(Model *m) {
     p->surface_z = v[VR_surface_z];
     p->hull_height = v[VR_hull_height];
     p->hull_length = v[VR_hull_length];
+    p->current_pressure_gradient = v[VR_current_pressure_gradient];
     glider_derive(p);
 }
 

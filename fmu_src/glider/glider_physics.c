@@ -466,9 +466,14 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
         double ay = in->current_east_rate * p->cos_heading0 - in->current_north_rate * p->sin_heading0;
         double az = in->current_down_rate, b[3];
         for (int i = 0; i < 3; i++) b[i] = o->rot[0][i] * ax + o->rot[1][i] * ay + o->rot[2][i] * az;
-        fu -= net_mass * b[0];
-        fv -= net_mass * b[1];
-        fw -= net_mass * b[2];
+        /* The pressure gradient that accelerates the water pushes the displaced volume as it pushes the water
+         * (the buoyancy's share, rho v f); a steady current that varies in space has none, and the glider crossing
+         * it feels the change along its path on its own mass alone (current_pressure_gradient 0). */
+        double share = p->current_pressure_gradient;
+        double pushed = share == 1.0 ? net_mass : o->M - share * o->density * p->v * o->displaced_fraction;
+        fu -= pushed * b[0];
+        fv -= pushed * b[1];
+        fw -= pushed * b[2];
         double cx = o->M * o->x_CB_CM, cy = o->M * o->y_CB_CM, cz = o->M * o->z_CB_CM;
         mp -= cy * b[2] - cz * b[1];
         mq -= cz * b[0] - cx * b[2];
@@ -662,7 +667,8 @@ const char *glider_check_params(const GliderParams *p) {
                           p->added_mass_U, p->added_mass_W, p->added_inertia_Q, p->added_mass_V, p->added_inertia_P,
                           p->added_inertia_R, p->battery_mass, p->battery_x, p->battery_z, p->battery_speed,
                           p->battery_time_constant, p->battery_roll_limit, p->battery_roll_speed,
-                          p->battery_roll_time_constant, p->rudder_limit, p->heading0, p->surface_z, p->hull_height, p->hull_length};
+                          p->battery_roll_time_constant, p->rudder_limit, p->heading0, p->surface_z, p->hull_height, p->hull_length,
+                          p->current_pressure_gradient};
     for (unsigned i = 0; i < sizeof all / sizeof all[0]; i++)
         if (!isfinite(all[i])) return "every parameter must be a finite number";
     if (!(p->m_h > 0.0)) return "the hull mass m_h must be positive";
@@ -689,5 +695,7 @@ const char *glider_check_params(const GliderParams *p) {
     if (!(p->battery_roll_limit >= 0.0 && p->rudder_limit >= 0.0)) return "battery_roll_limit and rudder_limit must not be negative";
     if (!(p->hull_height > 0.0)) return "hull_height must be positive";
     if (!(p->hull_length >= 0.0)) return "hull_length must not be negative";
+    if (!(p->current_pressure_gradient >= 0.0 && p->current_pressure_gradient <= 1.0))
+        return "current_pressure_gradient must be between 0 and 1 (the share of the current's rate that is the water's own acceleration)";
     return 0;
 }

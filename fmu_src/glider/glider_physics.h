@@ -70,6 +70,7 @@ typedef struct {
     double heading0;                                    /* compass heading of the start frame's x axis */
     double surface_z, hull_height;                      /* sea surface (not in the paper) */
     double hull_length;                                 /* 0: buoyancy at the CB; else spread along e1 at the surface */
+    double current_pressure_gradient;                   /* the current rate's share that the water's pressure gradient drives (1) */
     /* derived by glider_derive(), so that the right-hand side does not divide by constants */
     double tank_x_per_kg, inv_pump_time_constant, inv_battery_time_constant, inv_hull_height;
     double inv_battery_roll_time_constant;
