@@ -460,7 +460,8 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
     mr -= p->K_R_linear * o->R;
     if (o->buoyancy_arm != 0.0) mr -= o->density * p->v * p->g * o->buoyancy_arm * k2;  /* (0, k3, -k2) rho v g arm */
     /* A water frame that accelerates (a current that changes in time) adds the apparent gravity
-     * -a_c to g: a force -(M - rho v f) a_c and a moment -(M r_CM) x a_c, in body axes. */
+     * -a_c to g: a force -(M - rho v f) a_c and a moment -(M r_CM) x a_c, in body axes (the force's
+     * buoyancy share scaled by current_pressure_gradient, below). */
     if (in->current_north_rate != 0.0 || in->current_east_rate != 0.0 || in->current_down_rate != 0.0) {
         double ax = in->current_north_rate * p->cos_heading0 + in->current_east_rate * p->sin_heading0;
         double ay = in->current_east_rate * p->cos_heading0 - in->current_north_rate * p->sin_heading0;

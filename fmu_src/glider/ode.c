@@ -431,6 +431,13 @@ static void hermite_form(int n, double h, const double *y0, const double *f0, co
     }
 }
 
+/* sum over the step's five nodes l of w[l] times unknown i's rate there */
+static double at_nodes(const double w[5], double rate[5][ODE_DIM], int i) {
+    double sum = w[0] * rate[0][i];
+    for (int l = 1; l < 5; l++) sum += w[l] * rate[l][i];
+    return sum;
+}
+
 /* The quadrature unknowns over an accepted Rosenbrock step of the others: Lobatto's 5-point rule on
  * the cubic Hermite interpolant of the others' step (the method's, third order), in one sweep per
  * level (a level's rates are exact once the levels below are: the heading's first, then x' and y',
@@ -454,11 +461,8 @@ static double quadrature_step(OdeSolver *s, OdeRhs f, void *ctx, double t, doubl
         s->rhs_evals += 3;
         for (int i = 0; i < n; i++) {
             if (!s->quadrature[i]) continue;
-            for (int k = 1; k < 4; k++)
-                node_y[k][i] = y[i] + h * (LOBATTO_A[k][0] * rate[0][i] + LOBATTO_A[k][1] * rate[1][i] + LOBATTO_A[k][2] * rate[2][i] +
-                                           LOBATTO_A[k][3] * rate[3][i] + LOBATTO_A[k][4] * rate[4][i]);
-            ynew[i] = y[i] + h * (LOBATTO_A[4][0] * rate[0][i] + LOBATTO_A[4][1] * rate[1][i] + LOBATTO_A[4][2] * rate[2][i] +
-                                  LOBATTO_A[4][3] * rate[3][i] + LOBATTO_A[4][4] * rate[4][i]);
+            for (int k = 1; k < 4; k++) node_y[k][i] = y[i] + h * at_nodes(LOBATTO_A[k], rate, i);
+            ynew[i] = y[i] + h * at_nodes(LOBATTO_A[4], rate, i);
         }
     }
     /* f at the final ynew: the last sweep changed only the highest level, on which no rate depends */
@@ -468,19 +472,12 @@ static double quadrature_step(OdeSolver *s, OdeRhs f, void *ctx, double t, doubl
         if (!s->quadrature[i]) continue;
         double d4 = 0.0, d3 = 0.0;
         for (int k = 0; k < E_POINTS; k++) {
-            double e4 = 0.0, e3 = 0.0;
-            for (int l = 0; l < 5; l++) {
-                e4 += LOBATTO_E4[k][l] * rate[l][i];
-                e3 += LOBATTO_E3[k][l] * rate[l][i];
-            }
-            d4 = fmax(d4, fabs(e4));
-            d3 = fmax(d3, fabs(e3));
+            d4 = fmax(d4, fabs(at_nodes(LOBATTO_E4[k], rate, i)));
+            d3 = fmax(d3, fabs(at_nodes(LOBATTO_E3[k], rate, i)));
         }
         double r = h * (d4 < d3 ? d4 * (d4 / d3) : d4) / s->atol;
         if (!(r <= worst)) worst = r;  /* NaN propagates */
-        for (int j = 0; j < 5; j++)
-            s->q_dense[j][i] = h * (LOBATTO_MONO[j][0] * rate[0][i] + LOBATTO_MONO[j][1] * rate[1][i] + LOBATTO_MONO[j][2] * rate[2][i] +
-                                    LOBATTO_MONO[j][3] * rate[3][i] + LOBATTO_MONO[j][4] * rate[4][i]) / (j + 1);
+        for (int j = 0; j < 5; j++) s->q_dense[j][i] = h * at_nodes(LOBATTO_MONO[j], rate, i) / (j + 1);
     }
     return ROS_ERROR_WEIGHT * worst;
 }
