@@ -229,7 +229,8 @@ static double dopri5_step(OdeSolver *s, int n, OdeRhs f, void *ctx, double t, do
 }
 
 /* The call's unknowns' columns and rows (n: all, or the subspace's; the others multiply exact zeros). */
-static void forward_jacobian(OdeSolver *s, int n, OdeRhs f, void *ctx, double t, const double *y, const double *f0) {
+static void forward_jacobian(OdeSolver *s, int n, int lateral, OdeRhs f, void *ctx, double t, const double *y,
+                             const double *f0) {
     double yp[ODE_DIM], fp[ODE_DIM], fm[ODE_DIM];
     memcpy(yp, y, sizeof yp);
     for (int j = 0; j < n; j++) {
@@ -294,6 +295,18 @@ static void forward_jacobian(OdeSolver *s, int n, OdeRhs f, void *ctx, double t,
             s->quadrature[i] = (signed char)level;
             if (level > s->quadrature_sweeps) s->quadrature_sweeps = level;
         }
+    /* Out of the plane quadrature_step replaces the Rosenbrock method's values of the quadrature unknowns,
+     * and no other rate depends on them: they leave W's factored block (the heading, the one in it) for the
+     * passive rows. W and J v then use one matrix, J without their columns, as a W-method may. */
+    if (lateral && s->quadrature_sweeps > 0) {
+        int kept = 0;
+        for (int k = 0; k < n_active; k++) {
+            int j = s->w_active[k];
+            if (s->quadrature[j]) s->w_passive[n_passive++] = (signed char)j;
+            else s->w_active[kept++] = (signed char)j;
+        }
+        s->w_n_active = kept;
+    }
 }
 
 /* Factor W = I - h gamma J into s->w_lu; 0 if W is singular. Only the block of the unknowns f
@@ -320,6 +333,7 @@ static int factor_w(OdeSolver *s, double h) {
         }
         s->w_inv_diag[k] = 1.0 / lu[k][k];
         for (int i = k + 1; i < n; i++) {
+            if (lu[i][k] == 0.0) continue;  /* nothing to eliminate (a servo law's row, a decoupled unknown) */
             double m = lu[i][k] *= s->w_inv_diag[k];
             for (int j = k + 1; j < n; j++) lu[i][j] -= m * lu[k][j];
         }
@@ -632,7 +646,7 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
             /* after a rejection, a Jacobian formed at an earlier point is formed again here; one formed
              * at this very point would come out the same */
             if (s->jacobian_age < 0 || s->jacobian_age >= JACOBIAN_MAX_AGE || (rejected_last && s->jacobian_age > 0))
-                forward_jacobian(s, n, f, ctx, t, y, f0);
+                forward_jacobian(s, n, lateral, f, ctx, t, y, f0);
             if (!ft_valid) {
                 if (rhs_autonomous) {
                     memset(ft, 0, sizeof ft);
