@@ -14,6 +14,9 @@ minimum and calibrate refuses it):
   lateral defaults (K_MY, K_MR, K_MY_delta, K_MR_delta, K_delta, and K_MY_alpha, K_MR_alpha 0: a symmetric
   glider; fin_offset, roll_offset and attitude_misalignment 0), not from the
   vehicle file's fitted values, with K_R at the vehicle file's 0 (docs/real-gliders.md says why);
+- the 3-D less the 2-D model's depth-rate and pitch RMS on the scored glides, with a 95 % interval from a
+  moving-block bootstrap of the pair (is the 3-D model's longitudinal flight worse, or the same within what
+  263 samples can tell?);
 - the references for the heading rate on the scored glides: the recorded rate's RMS about its mean, and
   what a rate proportional to the fin leaves (rate = a (m_fin - b), a and b by least squares on the
   training glides, and, the best such a model can do, on the scored glides themselves);
@@ -66,6 +69,27 @@ def glides_row(rec, flown, mask=None):
     r = scores(rec, flown, mask)[-1]
     return dict(samples=r["samples"], depth_rate_cm_s=100 * r["depth_rate_rms"], pitch_deg=math.degrees(r["pitch_rms"]),
                 heading_rate_deg_s=math.degrees(r["heading_rate_rms"]), roll_deg=math.degrees(r["roll_rms"]))
+
+
+# The 3-D less the 2-D model's RMS on the scored glides, with a moving-block bootstrap of the pair: the two models'
+# errors are resampled together, in blocks of BLOCK samples (about 45 s: an error lasts most of a glide's stretch,
+# so single samples are not independent), BOOTSTRAP times with a fixed seed.
+BLOCK, BOOTSTRAP = 10, 4000
+
+
+def three_minus_two(rec, flown3, flown2, scored):
+    """{quantity: (3-D RMS less 2-D RMS, its 2.5 and 97.5 percentiles)} for the depth rate (cm/s) and the pitch (deg)."""
+    out = {}
+    for name, recorded, key, scale in (("depth_rate_cm_s", rec.depth_rate(), "depth_rate", 100.0),
+                                       ("pitch_deg", rec.pitch, "theta", math.degrees(1.0))):
+        e3 = scale * (flown3[key] - recorded)[scored]
+        e2 = scale * (flown2[key] - recorded)[scored]
+        rng = np.random.default_rng(16)
+        starts = rng.integers(0, len(e3) - BLOCK + 1, size=(BOOTSTRAP, len(e3) // BLOCK))
+        index = (starts[:, :, None] + np.arange(BLOCK)).reshape(BOOTSTRAP, -1)
+        spread = np.sqrt(np.mean(e3[index] ** 2, axis=1)) - np.sqrt(np.mean(e2[index] ** 2, axis=1))
+        out[name] = (float(rms(e3) - rms(e2)), *(float(v) for v in np.percentile(spread, [2.5, 97.5])))
+    return out
 
 
 def fin_proportional(rec, train_mask, scored):
@@ -128,6 +152,8 @@ def main(argv=None):
     result["3-D calibrated, predicting"] = dict(glides_row(rec, flown, ~rec.window(*train)),
                                                 seconds=time.perf_counter() - started, flights=report["flights"])
     result["3-D calibrated, on the training glides"] = glides_row(rec, flown, rec.window(*train))
+    result["3-D less 2-D, predicting (difference, 95 % block bootstrap)"] = three_minus_two(
+        rec, flown, fly(flat, params2), scored)
     in_plane = fly(flat, params3)
     glides = rec.glides()
     result["3-D minus 2-D flight, the same parameters, all glides"] = dict(

@@ -96,3 +96,27 @@ def test_c_drivers_manoeuvring_hour_is_the_3d_flight_fmpy_flies(c_driver):
     assert yaw.max() - yaw.min() > 1.0 and np.ptp(ours["roll"]) > 0.05, (np.ptp(yaw), np.ptp(ours["roll"]))
     assert ours["y"][-1] > 100.0  # carried across its start heading
     assert np.all(ours["battery_offset"] == 0.0)
+
+
+def test_the_3d_less_2d_comparison_tells_a_worse_model_from_the_same_one():
+    """bench/validate_3d.py's paired block bootstrap: the same flight twice is a zero difference with a zero
+    interval; a flight with an error added where the other has none is worse, its interval clear of zero; the
+    difference is the two RMS' difference, in cm/s and degrees."""
+    import validate_3d
+
+    class Record:
+        pitch = np.radians(np.full(400, -25.0))
+
+        def depth_rate(self):
+            return np.full(400, 0.15)
+
+    rng = np.random.default_rng(3)
+    two = dict(depth_rate=0.15 + 0.01 * rng.standard_normal(400), theta=np.radians(-25.0 + rng.standard_normal(400)))
+    same = validate_3d.three_minus_two(Record(), two, two, np.ones(400, bool))
+    assert all(v == (0.0, 0.0, 0.0) for v in same.values())
+    three = dict(depth_rate=two["depth_rate"] + 0.02, theta=two["theta"] + np.radians(2.0))
+    worse = validate_3d.three_minus_two(Record(), three, two, np.ones(400, bool))
+    depth, low, high = worse["depth_rate_cm_s"]
+    expected = 100 * (np.sqrt(np.mean((two["depth_rate"] + 0.02 - 0.15) ** 2)) - np.sqrt(np.mean((two["depth_rate"] - 0.15) ** 2)))
+    assert depth == pytest.approx(expected) and 0.0 < low < depth < high
+    assert 0.0 < worse["pitch_deg"][1] < worse["pitch_deg"][0] < worse["pitch_deg"][2]
