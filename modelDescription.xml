@@ -330,7 +330,7 @@
     <!-- 84 --> <ScalarVariable name="K_R" valueReference="83" causality="parameter" variability="fixed" description="yaw damping coefficient of the yaw rate: yaw moment -K_R R V^2 (Zhang et al. 2013)">
       <Real unit="kg.s/rad2" min="0" start="389.3"/>
     </ScalarVariable>
-    <!-- 85 --> <ScalarVariable name="K_delta" valueReference="84" causality="parameter" variability="fixed" description="side force coefficient of the rudder: side force -K_delta rudder_angle V^2 along e2, a stern rudder pushing the tail to port (K_MY_delta over a 0.75 m arm, docs/three-dimensions.md)">
+    <!-- 85 --> <ScalarVariable name="K_delta" valueReference="84" causality="parameter" variability="fixed" description="side force coefficient of the rudder: its lift K_delta rudder_angle V^2 along -e2 of the flow frame (across the flow, so that it does no work; along -e2 without side-slip), a stern rudder pushing the tail to port (K_MY_delta over a 0.75 m arm, docs/three-dimensions.md)">
       <Real unit="kg/(m.rad)" start="31.5"/>
     </ScalarVariable>
     <!-- 86 --> <ScalarVariable name="K_MY_delta" valueReference="85" causality="parameter" variability="fixed" description="yaw moment coefficient of the rudder: yaw moment K_MY_delta rudder_angle V^2 (estimated from the sample Slocum recording's heading rate, docs/three-dimensions.md)">
@@ -549,8 +549,8 @@
       <Unknown index="49" dependencies="29 32 39 51 52 53 61 69 74 75 76 102 103 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="50" dependencies="29 32 39 51 52 53 61 69 74 77 102 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="128" dependencies="29 39 51 52 53 61 69 74 102 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="54" dependencies="29 31 32 39 51 52 53 61 69 72 74 75 76 77 103 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="55" dependencies="29 31 32 39 51 52 53 61 69 72 74 75 76 77 102 103 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="29 31 32 39 51 52 53 61 69 72 73 74 75 76 77 103 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="29 31 32 39 51 52 53 61 69 72 73 74 75 76 77 102 103 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="56" dependencies="29 32 39 51 52 53 61 69 74 75 76 77 102 103 120 122 123 124" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="40" dependencies="29 39" dependenciesKind="dependent dependent"/>
       <Unknown index="70" dependencies="61 69" dependenciesKind="dependent dependent"/>

@@ -107,9 +107,11 @@ DEPENDENCIES = {
             "z_rate": {"current_down": "dependent", **_KINEMATICS},
             "roll_rate": _KINEMATICS, "pitch_rate": {"roll": "dependent", **_VELOCITIES}, "turn_rate": _KINEMATICS,
             # the forces: weight and buoyancy (buoyancy acts at the CB: it has no moment about it), the
-            # hydrodynamics of the velocities, the rudder's side force and its moments about e1 and e3
-            "der_momentum_U": {**_BUOYANCY, "theta": "dependent", **_VELOCITIES, **THROUGH_CURRENT_RATES},
-            "der_momentum_W": {**_BUOYANCY, **_KINEMATICS, **THROUGH_CURRENT_RATES},
+            # hydrodynamics of the velocities, the rudder's lift (across the flow: along e1 and e3 too when the
+            # glider side-slips) and its moments about e1 and e3
+            "der_momentum_U": {**_BUOYANCY, "theta": "dependent", **_VELOCITIES, "rudder_angle": "dependent",
+                               **THROUGH_CURRENT_RATES},
+            "der_momentum_W": {**_BUOYANCY, **_KINEMATICS, "rudder_angle": "dependent", **THROUGH_CURRENT_RATES},
             "der_momentum_V": {**_BUOYANCY, **_KINEMATICS, "rudder_angle": "dependent", **THROUGH_CURRENT_RATES},
             "der_angular_momentum_CB": {**_KINEMATICS, **THROUGH_CURRENT_RATES},
             "der_angular_momentum_CB_x": {**_KINEMATICS, "rudder_angle": "dependent", **THROUGH_CURRENT_RATES},

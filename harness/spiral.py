@@ -11,8 +11,8 @@ p' = p x omega + F and h' = h x omega + p x v + M (docs/three-dimensions.md) bec
 
 in six unknowns (U, V, W, phi, theta, Omega) for a given ballast mass, rudder angle and battery roll.
 The forces are built here as the documentation writes them, from the flow frame's rotation
-R_BC(alpha, beta): drag, side force and lift in the flow frame, the rudder's side force and the
-moments in the body frame, weight at the CM and buoyancy at the CB.
+R_BC(alpha, beta): drag, side force, lift and the rudder's lift in the flow frame, the moments in the
+body frame, weight at the CM and buoyancy at the CB.
 
 The root is continued from the steady glide in the vertical plane (harness.trim.steady_glide, Omega
 = 0) in small steps of the rudder and the roll. turning_first_order solves the same balances to first
@@ -135,8 +135,8 @@ def loads(p, M, c, velocity, rates, roll, pitch, rudder):
         beta = math.asin(velocity[1] / speed)
         q = speed * speed
         drag = (p["K_D0"] + p["K_D"] * alpha ** 2) * q
-        force = force + flow_to_body(alpha, beta) @ np.array([-drag, -p["K_beta"] * beta * q, -p["K_alpha"] * alpha * q])
-        force[1] -= p["K_delta"] * rudder * q
+        side = -(p["K_beta"] * beta + p["K_delta"] * rudder) * q  # the side-slip's and the rudder's lift, across the flow
+        force = force + flow_to_body(alpha, beta) @ np.array([-drag, side, -p["K_alpha"] * alpha * q])
         moment = moment + q * np.array([-(p["K_MR"] * beta + p["K_P"] * rates[0]) + p["K_MR_delta"] * rudder
                                         + p["K_MR_alpha"] * alpha,
                                         -(p["K_M"] * alpha + p["K_Q"] * rates[1]),

@@ -85,7 +85,7 @@ def test_forward_euler_at_the_documented_step_converges_to_an_implicit_solver(fm
 def test_forward_euler_out_of_the_plane_needs_a_smaller_step(fmu):
     """Turning, the lateral modes come in: on the default climb their oscillation is -0.78 +- 4.74i per
     second, which forward Euler keeps only below 2 |Re l| / |l|^2 = 0.068 s. A climbing turn at
-    0.125 s flies a roll oscillation the glider does not have (measured 0.61 rad peak to peak over
+    0.125 s flies a roll oscillation the glider does not have (measured 0.66 rad peak to peak over
     600 s's last 100 s); at 0.05 s and 0.025 s it converges at first order."""
     start = dict(ballast_mass=0.56, rudder_angle=-0.3)
     run = lambda step: simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="Euler", step_size=step,

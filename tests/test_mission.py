@@ -298,5 +298,5 @@ def test_the_readmes_mission_flies_as_the_readme_says(fmu, tmp_path):
     assert run.returncode == 0, run.stderr
     assert "4 of 4 waypoints reached" in run.stdout
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
-    assert summary["duration"] == pytest.approx(14751.0, abs=1.0)
-    assert "14 751 s" in (REPO / "README.md").read_text()
+    assert summary["duration"] == pytest.approx(15116.0, abs=1.0)
+    assert "15 116 s" in (REPO / "README.md").read_text()

@@ -86,6 +86,34 @@ def test_energy_is_conserved_without_dissipation_while_the_glider_rolls_pitches_
     assert drifts[1] < drifts[0] / 10, drifts
 
 
+def test_the_lifts_do_no_work_even_side_slipping_against_the_rudder(fmu):
+    """The lift, the side-slip's side force and the rudder's lift are across the flow: with no drag, no moments
+    and no weight, a glider side-slipping at some 40 deg against its rudder at the limit keeps its energy. (A
+    rudder force along the body's e2, as the FMU had it, pushed such a glider along its path: 24 % more energy in
+    the first second, 61 % in three; with drag weaker than that push, a glider that sped up without end.)"""
+    params = dict(NO_HYDRODYNAMICS, g=0.0, K_alpha=440.99, K_beta=115.65, K_delta=31.5, U0=0.5, V0=-0.4, W0=0.05,
+                  P0=0.1, R0=-0.05)
+    drifts = []
+    for tolerance in (1e-9, 1e-11):
+        r = flight(fmu, 3, 0.25, dict(params, tolerance=tolerance), dict(rudder_angle=0.45),
+                   ("mechanical_energy", "speed", "side_slip"))
+        assert r["side_slip"][0] < -0.6 and np.ptp(r["side_slip"]) > 0.2
+        drifts.append(np.max(np.abs(r["mechanical_energy"] - r["mechanical_energy"][0])) / r["mechanical_energy"][0])
+    assert drifts[0] < 1e-7, drifts
+    assert drifts[1] < drifts[0] / 10, drifts
+
+
+def test_a_glider_side_slipping_against_its_rudder_flies_on_at_a_gliders_speed(fmu):
+    """Found by random flights of the FMU: a roll-unstable glider (K_MR < 0) with its rudder hard over side-slips
+    at some 36 deg. With the rudder's force along the body's e2 its push along the path outgrew the drag, and the
+    flight diverged (the integrator gave up at 31 s); across the flow it glides on at about its glide's speed."""
+    for rudder in (0.45, -0.45):
+        r = flight(fmu, 200, 1.0, dict(K_MR=-15.0, K_MY_delta=12.5, K_R=126.0, K_beta=14.8),
+                   dict(rudder_angle=rudder, ballast_mass=2.1), ("speed", "side_slip"))
+        assert np.max(np.abs(r["side_slip"])) > 0.5 and np.all(np.isfinite(r["speed"]))
+        assert np.max(r["speed"]) < 0.6, np.max(r["speed"])
+
+
 MIRRORED = ("y", "roll", "yaw", "V", "P", "R", "side_slip", "turn_rate", "roll_rate", "y_CB_CM", "battery_roll_angle")
 SAME = ("x", "z", "theta", "U", "W", "Q", "speed", "alpha", "tank_mass", "mechanical_energy", "z_rate")
 

@@ -431,13 +431,16 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
     double fv = net_weight * k2;
     double mp = o->M * p->g * (o->y_CB_CM * k3 - o->z_CB_CM * k2);
     double mr = o->M * p->g * (o->x_CB_CM * k2 - o->y_CB_CM * k1);
-    /* the lateral hydrodynamics: drag of the sway, the side force K_beta beta V^2 along -e2 of the
-     * flow frame, (U V / V_uw, -V_uw, W V / V_uw) / V in the body, the rudder's side force */
+    /* the lateral hydrodynamics: drag of the sway, and the side forces along -e2 of the flow frame,
+     * (U V / V_uw, -V_uw, W V / V_uw) / V in the body: the side-slip's K_beta beta V^2 and the rudder's lift
+     * K_delta delta V^2. Both are lifts, across the flow, and do no work: a rudder's force along the body's e2
+     * would push the glider along its path when it side-slips against the rudder (at a side-slip of 30 deg
+     * and the rudder at its limit, harder than the drag holds it back: the glider would speed up without end) */
     double beta = o->side_slip, delta = o->rudder = rudder_command(p, in, side);
     fv += -drag_coeff * V * o->V;
-    if (beta != 0.0) {
+    double side_force = (p->K_beta * beta + p->K_delta * delta) * V;
+    if (side_force != 0.0) {
         double uw = o->speed_uw;
-        double side_force = p->K_beta * beta * V;
         if (uw > 0.0) {
             fu += side_force * U * o->V / uw;
             fw += side_force * W * o->V / uw;
@@ -447,7 +450,6 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
         fv -= side_force * uw;
     }
     double q = V * V;
-    fv -= p->K_delta * delta * q;
     mp += (-(p->K_MR * beta + p->K_P * o->P) + p->K_MR_delta * delta) * q;
     mr += (p->K_MY * beta - p->K_R * o->R + p->K_MY_delta * delta) * q;
     /* an asymmetric glider's lift (a twisted wing, a wing or fin set at an incidence) rolls and yaws it
