@@ -178,3 +178,20 @@ def test_pitch_at_the_vertical_with_yaw_motion_is_refused_with_its_reason(fmu):
                "where roll-pitch-yaw angles are singular" in m for m in messages), messages
     through = flight(fmu, 60, 1.0, dict(z_CB_h=-0.1, theta0=1.0), dict(ballast_mass=2.2), ("theta", "roll", "yaw"))
     assert np.max(np.abs(through["theta"])) > math.pi / 2 and np.all(through["roll"] == 0) and np.all(through["yaw"] == 0)
+
+
+def test_a_kink_just_ahead_while_the_handover_damps_does_not_stop_the_flight(fmu):
+    """Found by random flights: the battery roll and the rudder commanded beyond their limits and ramping
+    (clamped, each a kink ahead), on a stiff, roll-unstable glider at a loose tolerance. A step cut short to land
+    on a kink 6e-15 s ahead was counted as the last of the damping steps before the hand-over to the Rosenbrock
+    method, whose first step, 0.4 of that step, was below the minimum: the flight stopped at 0.65 s, reported as
+    diverging. Landing steps are not counted now, and the flight goes on."""
+    params = dict(battery_roll_limit=0.8355958897902959, battery_z=0.028221546529621527, K_MR=-34.118898504470074,
+                  K_P=467.60595819773704, K_beta=402.52372744382194, hull_length=0.4869957884122471,
+                  K_MY_alpha=-7.990861824656474, tolerance=0.0008314148973502624)
+    messages = []
+    r = flight(fmu, 30, 0.05, params, dict(ballast_mass=2.0, battery_roll=ramp(-1.5, -0.01), rudder_angle=ramp(-1.25, 0.04)),
+               ("battery_roll_angle", "speed"), messages=messages)
+    assert r["time"][-1] == 30 and np.all(np.isfinite(r["speed"]))
+    assert np.all(r["battery_roll_angle"][-10:] == -params["battery_roll_limit"])  # held at its limit
+    assert not any("DISCARD" in m or "ERROR" in m for m in messages), messages[-1:]

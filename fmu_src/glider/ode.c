@@ -755,7 +755,10 @@ static inline OdeStatus integrate(OdeSolver *s, const int n, const int n_g, OdeR
              * steps below the stability limit */
             int votes = STIFF_VOTES << (s->futile > 1 ? s->futile - 1 : 0);
             if (s->damping > 0) {
-                s->stiff_votes = --s->damping == 0 ? votes : 0;
+                /* a step cut short to land on a kink is not one of the damping's: the hand-over below takes the
+                 * Rosenbrock method's first step from this step's h (seen: a kink 6e-15 s ahead, a first step
+                 * of 2.4e-15 s, below the minimum, and a flight stopped as if it diverged) */
+                if (!landing) s->stiff_votes = --s->damping == 0 ? votes : 0;
                 if (s->h > s->h_damp) s->h = s->h_damp;
             } else if (lateral && s->stiff_votes >= votes) {
                 s->damping = DAMP_STEPS;
