@@ -195,3 +195,31 @@ def test_a_kink_just_ahead_while_the_handover_damps_does_not_stop_the_flight(fmu
     assert r["time"][-1] == 30 and np.all(np.isfinite(r["speed"]))
     assert np.all(r["battery_roll_angle"][-10:] == -params["battery_roll_limit"])  # held at its limit
     assert not any("DISCARD" in m or "ERROR" in m for m in messages), messages[-1:]
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_random_flights_fly_on_or_stop_with_a_reason(fmu, seed):
+    """Random 3-D flights, as a master might fly them: commands within and beyond the servos' limits, ramping;
+    currents of up to 2 m/s; lateral coefficients of either sign (a roll-unstable glider too). Each flies its
+    200 s with finite outputs and a glider's speed through the water, or stops with a logged reason. (A longer
+    campaign of such flights found a rudder that pushed a side-slipping glider to 58 m/s and a landing step that
+    stopped a flight as if it diverged; those two are tests of their own, in test_three_d.py and above.)"""
+    rng = np.random.default_rng(1600 + seed)
+    params = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in dict(
+        K_MR=(-40.0, 60.0), K_MY=(0.0, 100.0), K_beta=(0.0, 400.0), K_P=(0.0, 500.0), K_R=(0.0, 400.0),
+        K_MY_delta=(0.0, 50.0), K_MY_alpha=(-8.0, 8.0), battery_z=(-0.05, 0.05), rudder_limit=(0.2, 0.9),
+        battery_roll_limit=(0.1, 1.5), tolerance=(1e-9, 1e-3)).items()}
+    params["battery_mass"] = 9.0
+    inputs = dict(ballast_mass=ramp(float(rng.uniform(-0.5, 3.0)), float(rng.uniform(-0.02, 0.02))),
+                  rudder_angle=ramp(float(rng.uniform(-1.2, 1.2)), float(rng.uniform(-0.02, 0.02))),
+                  battery_roll=ramp(float(rng.uniform(-2.0, 2.0)), float(rng.uniform(-0.02, 0.02))),
+                  current_north=float(rng.uniform(-2.0, 2.0)), current_east=float(rng.uniform(-2.0, 2.0)))
+    messages = []
+    try:
+        r = flight(fmu, 200, float(rng.choice([0.1, 1.0, 7.3])), params, inputs, ("speed", "x", "y", "z", "roll"),
+                   messages=messages)
+    except Exception:
+        assert messages and ("DISCARD" in messages[-1] or "ERROR" in messages[-1]) and " at t = " in messages[-1], messages[-3:]
+        return
+    assert all(np.all(np.isfinite(r[n])) for n in r.dtype.names)
+    assert np.max(r["speed"]) < 1.5, (params, np.max(r["speed"]))
