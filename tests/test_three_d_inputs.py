@@ -223,3 +223,26 @@ def test_random_flights_fly_on_or_stop_with_a_reason(fmu, seed):
         return
     assert all(np.all(np.isfinite(r[n])) for n in r.dtype.names)
     assert np.max(r["speed"]) < 1.5, (params, np.max(r["speed"]))
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("seed", range(3))
+def test_random_flights_in_model_exchange_fly_on(fmu, fmi, seed):
+    """The same kind of random 3-D flight, in model exchange under fmpy's CVODE (FMI 2.0 and 3.0, the inputs set
+    at every evaluation): each flies its 200 s with finite outputs and a glider's speed."""
+    from fmpy import simulate_fmu
+    rng = np.random.default_rng(2600 + seed)
+    params = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in dict(
+        K_MR=(-40.0, 60.0), K_MY=(0.0, 100.0), K_beta=(0.0, 400.0), K_P=(0.0, 500.0), K_R=(0.0, 400.0),
+        K_MY_delta=(0.0, 50.0), K_MY_alpha=(-8.0, 8.0), battery_z=(-0.05, 0.05), rudder_limit=(0.2, 0.9),
+        battery_roll_limit=(0.1, 1.5)).items()}
+    params["battery_mass"] = 9.0
+    names = ("ballast_mass", "rudder_angle", "battery_roll", "current_north", "current_east")
+    start = [rng.uniform(-0.5, 3.0), rng.uniform(-1.2, 1.2), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)]
+    end = [v + rng.uniform(-4.0, 4.0) * (i < 3) for i, v in enumerate(start)]  # the commands ramp, the currents hold
+    signal = np.array([(0.0, *start), (200.0, *end)], dtype=[("time", float)] + [(n, float) for n in names])
+    path = fmu if fmi == 2 else fmu.parent / "fmi3" / "Glider.fmu"
+    r = simulate_fmu(str(path), fmi_type="ModelExchange", stop_time=200.0, output_interval=1.0, start_values=params,
+                     input=signal, output=["speed", "x", "y", "z", "roll", "heading"])  # no logger= (see harness.engine)
+    assert r["time"][-1] == 200.0 and all(np.all(np.isfinite(r[n])) for n in r.dtype.names)
+    assert np.max(r["speed"]) < 1.5, np.max(r["speed"])
