@@ -197,6 +197,19 @@ def test_a_kink_just_ahead_while_the_handover_damps_does_not_stop_the_flight(fmu
     assert not any("DISCARD" in m or "ERROR" in m for m in messages), messages[-1:]
 
 
+# The random flights' gliders: lateral coefficients of either sign (a roll-unstable one too), an asymmetry, a
+# 9 kg battery off the axis, the servos' limits.
+RANDOM_GLIDER = dict(K_MR=(-40.0, 60.0), K_MY=(0.0, 100.0), K_beta=(0.0, 400.0), K_P=(0.0, 500.0), K_R=(0.0, 400.0),
+                     K_MY_delta=(0.0, 50.0), K_MY_alpha=(-8.0, 8.0), battery_z=(-0.05, 0.05), rudder_limit=(0.2, 0.9),
+                     battery_roll_limit=(0.1, 1.5))
+
+
+def random_glider(rng, **more):
+    """Parameters drawn uniformly from RANDOM_GLIDER's ranges and then more's, in that order."""
+    params = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in {**RANDOM_GLIDER, **more}.items()}
+    return dict(params, battery_mass=9.0)
+
+
 @pytest.mark.parametrize("seed", range(8))
 def test_random_flights_fly_on_or_stop_with_a_reason(fmu, seed):
     """Random 3-D flights, as a master might fly them: commands within and beyond the servos' limits, ramping;
@@ -205,11 +218,7 @@ def test_random_flights_fly_on_or_stop_with_a_reason(fmu, seed):
     campaign of such flights found a rudder that pushed a side-slipping glider to 58 m/s and a landing step that
     stopped a flight as if it diverged; those two are tests of their own, in test_three_d.py and above.)"""
     rng = np.random.default_rng(1600 + seed)
-    params = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in dict(
-        K_MR=(-40.0, 60.0), K_MY=(0.0, 100.0), K_beta=(0.0, 400.0), K_P=(0.0, 500.0), K_R=(0.0, 400.0),
-        K_MY_delta=(0.0, 50.0), K_MY_alpha=(-8.0, 8.0), battery_z=(-0.05, 0.05), rudder_limit=(0.2, 0.9),
-        battery_roll_limit=(0.1, 1.5), tolerance=(1e-9, 1e-3)).items()}
-    params["battery_mass"] = 9.0
+    params = random_glider(rng, tolerance=(1e-9, 1e-3))
     inputs = dict(ballast_mass=ramp(float(rng.uniform(-0.5, 3.0)), float(rng.uniform(-0.02, 0.02))),
                   rudder_angle=ramp(float(rng.uniform(-1.2, 1.2)), float(rng.uniform(-0.02, 0.02))),
                   battery_roll=ramp(float(rng.uniform(-2.0, 2.0)), float(rng.uniform(-0.02, 0.02))),
@@ -232,11 +241,7 @@ def test_random_flights_in_model_exchange_fly_on(fmu, fmi, seed):
     at every evaluation): each flies its 200 s with finite outputs and a glider's speed."""
     from fmpy import simulate_fmu
     rng = np.random.default_rng(2600 + seed)
-    params = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in dict(
-        K_MR=(-40.0, 60.0), K_MY=(0.0, 100.0), K_beta=(0.0, 400.0), K_P=(0.0, 500.0), K_R=(0.0, 400.0),
-        K_MY_delta=(0.0, 50.0), K_MY_alpha=(-8.0, 8.0), battery_z=(-0.05, 0.05), rudder_limit=(0.2, 0.9),
-        battery_roll_limit=(0.1, 1.5)).items()}
-    params["battery_mass"] = 9.0
+    params = random_glider(rng)
     names = ("ballast_mass", "rudder_angle", "battery_roll", "current_north", "current_east")
     start = [rng.uniform(-0.5, 3.0), rng.uniform(-1.2, 1.2), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)]
     end = [v + rng.uniform(-4.0, 4.0) * (i < 3) for i, v in enumerate(start)]  # the commands ramp, the currents hold

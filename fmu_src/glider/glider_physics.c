@@ -434,7 +434,7 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
     /* the lateral hydrodynamics: drag of the sway, and the side forces along -e2 of the flow frame,
      * (U V / V_uw, -V_uw, W V / V_uw) / V in the body: the side-slip's K_beta beta V^2 and the rudder's lift
      * K_delta delta V^2. Both are lifts, across the flow, and do no work: a rudder's force along the body's e2
-     * would push the glider along its path when it side-slips against the rudder (at a side-slip of 30 deg
+     * would push the glider along its path when it side-slips against the rudder (at a side-slip of some 40 deg
      * and the rudder at its limit, harder than the drag holds it back: the glider would speed up without end) */
     double beta = o->side_slip, delta = o->rudder = rudder_command(p, in, side);
     fv += -drag_coeff * V * o->V;
@@ -472,8 +472,7 @@ static OUT_OF_LINE void lateral_forces(const GliderParams *p, const GliderInputs
         /* The pressure gradient that accelerates the water pushes the displaced volume as it pushes the water
          * (the buoyancy's share, rho v f); a steady current that varies in space has none, and the glider crossing
          * it feels the change along its path on its own mass alone (current_pressure_gradient 0). */
-        double share = p->current_pressure_gradient;
-        double pushed = share == 1.0 ? net_mass : o->M - share * o->density * p->v * o->displaced_fraction;
+        double pushed = o->M - p->current_pressure_gradient * o->density * p->v * o->displaced_fraction;  /* 1: net_mass */
         fu -= pushed * b[0];
         fv -= pushed * b[1];
         fw -= pushed * b[2];
