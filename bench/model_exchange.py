@@ -22,6 +22,7 @@ import copy
 import io
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -206,6 +207,7 @@ def per_evaluation_master(mission, rtol=1e-10, method="LSODA"):
                 y_out.append(y)
     fmu.terminate()
     fmu.freeInstance()
+    shutil.rmtree(fmu.unzipDirectory, ignore_errors=True)
     y_out = np.array(y_out)
     return np.array(t_out), y_out[:, 0], y_out[:, 1]
 

@@ -9,7 +9,9 @@ columns, sampled at the end of every communication step, with the start as the f
 bindings (a mission's waypoints), which every master then flies alike."""
 
 import atexit
+import contextlib
 import functools
+import os
 import shutil
 import tempfile
 import xml.etree.ElementTree as ET
@@ -285,11 +287,27 @@ def fly_libcosim(stop_time, step=1.0, ssp=MISSION_SSP):
     return _table(step * np.arange(steps + 1), values)
 
 
+@contextlib.contextmanager
+def _temporary_folder():
+    """TMPDIR a folder of its own while the block runs, removed after it: Ecos unpacks a system into the
+    temporary folder and leaves it there (an ecos_ssp_* folder in /tmp for every flight)."""
+    before = os.environ.get("TMPDIR")
+    with tempfile.TemporaryDirectory(prefix="ecos-") as folder:
+        os.environ["TMPDIR"] = folder
+        try:
+            yield
+        finally:
+            if before is None:
+                del os.environ["TMPDIR"]
+            else:
+                os.environ["TMPDIR"] = before
+
+
 def fly_ecos(stop_time, step=1.0, ssp=MISSION_SSP):
     from ecospy import EcosSimulation
     names = [column.replace(".", "::") for column in COLUMNS.values()]
     times, values = [], []
-    with EcosSimulation(ssp_path=str(ssp), step_size=step) as sim:
+    with _temporary_folder(), EcosSimulation(ssp_path=str(ssp), step_size=step) as sim:
         sim.init(parameter_set=PARAMETER_SET)
         for _ in range(int(round(stop_time / step)) + 1):
             times.append(sim.get_time())

@@ -1,5 +1,7 @@
+import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import fmpy
@@ -35,6 +37,21 @@ def pytest_configure(config):
     worker starts: build.sh clears the folders that the tests read, so no worker may build while others run."""
     if not hasattr(config, "workerinput") and getattr(config.option, "numprocesses", None):
         build()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def temporary_folder(tmp_path_factory):
+    """The run's temporary files (the FMUs fmpy unzips, which it leaves behind when a flight raises; the
+    tests' own; the subprocesses') in a folder of pytest's, which pytest prunes, not in the machine's."""
+    folder, before = tmp_path_factory.mktemp("tmp"), os.environ.get("TMPDIR")
+    os.environ["TMPDIR"] = str(folder)
+    tempfile.tempdir = None  # gettempdir() reads TMPDIR again
+    yield folder
+    if before is None:
+        del os.environ["TMPDIR"]
+    else:
+        os.environ["TMPDIR"] = before
+    tempfile.tempdir = None
 
 
 @pytest.fixture(scope="session")

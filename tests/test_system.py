@@ -3,7 +3,9 @@ the harness's flight engine, fmpy's SSP support, the Ecos engine and libcosim, a
 loop, with the controller's defaults (the depth mission of three yos) and with waypoints; and the
 BallastController FMU on its own."""
 
+import tempfile
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -89,7 +91,10 @@ def test_controller_fmu_refuses_bad_values(fmu):
 
 def test_ecos_flies_the_ssp_system_as_the_harness_flies_the_coupled_loop(harness_flights):
     direct, late = harness_flights
+    before = set(Path(tempfile.gettempdir()).iterdir())
     ecos = system.fly_ecos(DURATION)
+    # Ecos unpacks the system into the temporary folder and leaves it there: fly_ecos removes it
+    assert not [path.name for path in set(Path(tempfile.gettempdir()).iterdir()) - before if "ecos" in path.name]
     for name in ("x", "z", "theta", "tank_mass"):
         np.testing.assert_array_equal(ecos[name], late[name], err_msg=name)  # bit for bit
     # and the harness's own (same-step) loop within the coupling's one-step delay
