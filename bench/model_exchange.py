@@ -5,9 +5,12 @@ fmpy 0.3.32 and fmusim set each input at the output points only and hold it in b
 reference of their model-exchange flights is the co-simulation fed the input the same way: a
 communication step per output interval, the value at its start, no rate (fmpy's CoSimulation, the
 FMU's tolerance 1e-12). The target of issue 19: within max(10 x rtol x distance flown, 1e-6 m),
-distance flown along the reference track. Three missions: the issue's input file (a 30 s ramp the
-pump cannot follow), the paper's saw-tooth (harness/data/paper_schedule.csv) and a battery ramp (a
-9 kg pitch battery driven 5 cm in 5 s, faster than its 5 mm/s, and back). Also: fmpy's forward Euler
+distance flown along the reference track (x, y and z). Four missions: the issue's input file (a 30 s ramp
+the pump cannot follow), the paper's saw-tooth (harness/data/paper_schedule.csv), a battery ramp (a
+9 kg pitch battery driven 5 cm in 5 s, faster than its 5 mm/s, and back) and the manoeuvre out of the
+plane (the paper's saw-tooth with the rudder at +10 deg on the dives and -10 deg on the climbs, the
+battery, 9 kg 5 cm below the axis, rolled to +0.2 and -0.2 rad, both ramping with the ballast, and a
+0.2 m/s current across the start heading: bench/c_driver.c's manoeuvring hour, its first 2000 s). Also: fmpy's forward Euler
 at fixed steps against the co-simulation held at the same step; masters that give the input's rate
 (fmpy on the FMI 3.0 FMU with the `<input>_rate` column; a master that sets u(t) before every
 derivative evaluation, scipy's LSODA) against the co-simulation given the rate; and the cost (wall
@@ -38,10 +41,20 @@ REPO = Path(__file__).resolve().parent.parent
 FMUS = {"2.0": REPO / "build" / "Glider.fmu", "3.0": REPO / "build" / "fmi3" / "Glider.fmu"}
 RTOLS = [10.0 ** -k for k in range(4, 11)]
 BATTERY = dict(battery_mass=9.0, battery_x=0.1, battery_z=0.04)
+RUDDER, ROLL, CROSS_CURRENT = 0.17453292519943295, 0.2, 0.2  # bench/c_driver.c's manoeuvre
 
 
 def table(name, rows):
     return np.array(rows, dtype=[("time", float), (name, float)])
+
+
+def manoeuvre(paper):
+    """The rudder and the battery roll linear in the ballast (+RUDDER and +ROLL at the dives' 2.2 kg, minus
+    them at the climbs' 0.56 kg), so that they ramp and hold with it; the current held."""
+    middle, half = (2.2 + 0.56) / 2, (2.2 - 0.56) / 2
+    rows = [(t, b, RUDDER * (b - middle) / half, ROLL * (b - middle) / half, CROSS_CURRENT) for t, b in paper]
+    return np.array(rows, dtype=[("time", float), ("ballast_mass", float), ("rudder_angle", float),
+                                 ("battery_roll", float), ("current_east", float)])
 
 
 def missions():
@@ -51,19 +64,20 @@ def missions():
         "paper": (table("ballast_mass", [tuple(r) for r in paper]), 2000.0, {}),
         "battery": (table("battery_position", [(0, 0), (100, 0), (105, 0.05), (400, 0.05), (405, 0), (800, 0)]),
                     800.0, BATTERY),
+        "manoeuvre": (manoeuvre([tuple(r) for r in paper]), 2000.0, dict(battery_mass=9.0, battery_z=0.05)),
     }
 
 
 MISSIONS = missions()
 
 
-def on_grid(t, x, z, interval):
-    """The last row at each output point (masters also record both sides of an event, and events)."""
+def on_grid(t, x, y, z, interval):
+    """(t, x, y, z): the last row at each output point (masters also record both sides of an event, and events)."""
     keep = np.isclose(t / interval, np.round(t / interval), rtol=0, atol=1e-9)
-    t, x, z = t[keep], x[keep], z[keep]
+    t, x, y, z = t[keep], x[keep], y[keep], z[keep]
     _, first_of_reversed = np.unique(t[::-1], return_index=True)
     rows = len(t) - 1 - first_of_reversed
-    return t[rows], x[rows], z[rows]
+    return t[rows], x[rows], y[rows], z[rows]
 
 
 def fmpy_flight(version, mission, interface, interval=1.0, inputs=None, **options):
@@ -71,9 +85,9 @@ def fmpy_flight(version, mission, interface, interval=1.0, inputs=None, **option
     start_values = dict(params, **options.pop("start_values", {}))
     with contextlib.redirect_stdout(io.StringIO()):  # fmpy prints a warning for each input not in the table
         r = simulate_fmu(str(FMUS[version]), fmi_type=interface, stop_time=stop, output_interval=interval,
-                         input=inp if inputs is None else inputs, start_values=start_values, output=["x", "z"],
+                         input=inp if inputs is None else inputs, start_values=start_values, output=["x", "y", "z"],
                          **options)
-    return on_grid(r["time"], r["x"], r["z"], interval)
+    return on_grid(r["time"], r["x"], r["y"], r["z"], interval)
 
 
 def held_reference(version, mission, interval=1.0):
@@ -81,14 +95,18 @@ def held_reference(version, mission, interval=1.0):
 
 
 def rate_table(mission):
-    """The mission's input with its `<input>_rate` column: the slope of each piece, at both its ends."""
+    """The mission's inputs with their `<input>_rate` columns: the slope of each piece, at both its ends."""
     inp = MISSIONS[mission][0]
-    name = inp.dtype.names[1]
+    names = inp.dtype.names[1:]
     rows = []
-    for (t0, u0), (t1, u1) in zip(inp[:-1], inp[1:]):
-        slope = (u1 - u0) / (t1 - t0)
-        rows += [(t0, u0, slope), (t1, u1, slope)]
-    return np.array(rows, dtype=[("time", float), (name, float), (name + "_rate", float)])
+    for a, b in zip(inp[:-1], inp[1:]):
+        if b["time"] == a["time"]:
+            continue  # a step: the pieces on either side give its two rows
+        slopes = [(b[name] - a[name]) / (b["time"] - a["time"]) for name in names]
+        for row in a, b:
+            rows.append((row["time"], *(row[name] for name in names), *slopes))
+    return np.array(rows, dtype=[("time", float)] + [(name, float) for name in names]
+                    + [(name + "_rate", float) for name in names])
 
 
 def rate_reference(mission):
@@ -97,13 +115,13 @@ def rate_reference(mission):
 
 
 def distance(flight):
-    return float(np.sum(np.hypot(np.diff(flight[1]), np.diff(flight[2]))))
+    return float(np.sum(np.linalg.norm(np.diff(np.array(flight[1:]), axis=1), axis=0)))
 
 
 def error(flight, reference):
     if len(flight[0]) != len(reference[0]) or not np.allclose(flight[0], reference[0]):
         raise RuntimeError(f"stopped at t = {flight[0][-1]:g} s")
-    return float(np.max(np.hypot(flight[1] - reference[1], flight[2] - reference[2])))
+    return float(np.max(np.linalg.norm(np.array(flight[1:]) - np.array(reference[1:]), axis=0)))
 
 
 def fmusim_flight(fmusim, version, mission, rtol):
@@ -114,13 +132,13 @@ def fmusim_flight(fmusim, version, mission, rtol):
                                                                      for r in inp))
         command = [fmusim, "--interface-type", "me", "--solver", "cvode", "--tolerance", repr(rtol), "--input-file",
                    str(inputs), "--output-interval", "1", "--stop-time", repr(stop), "--output-variable", "x",
-                   "--output-variable", "z", "--output-file", str(output)]
+                   "--output-variable", "y", "--output-variable", "z", "--output-file", str(output)]
         for name, value in params.items():
             command += ["--start-value", name, repr(value)]
         run = subprocess.run(command + [str(FMUS[version])], capture_output=True, text=True)
         failure = [line for line in (run.stdout + run.stderr).splitlines() if "ERROR" in line]
         data = np.genfromtxt(output, delimiter=",", names=True)
-    flight = on_grid(np.atleast_1d(data["time"]), np.atleast_1d(data["x"]), np.atleast_1d(data["z"]), 1.0)
+    flight = on_grid(*(np.atleast_1d(data[name]) for name in ("time", "x", "y", "z")), 1.0)
     if failure:
         raise RuntimeError(f"stopped at t = {flight[0][-1]:g} s: {failure[0].split(']')[-1].strip()}")
     return flight
@@ -170,7 +188,7 @@ def per_evaluation_master(mission, rtol=1e-10, method="LSODA"):
     solve_ivp through fmpy's low-level FMI 2.0 API, piece by piece between the input's corners)."""
     from scipy.integrate import solve_ivp
     inp, stop, params = MISSIONS[mission]
-    name = inp.dtype.names[1]
+    names = inp.dtype.names[1:]
     md = read_model_description(str(FMUS["2.0"]))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(FMUS["2.0"])), modelIdentifier="Glider",
@@ -180,7 +198,7 @@ def per_evaluation_master(mission, rtol=1e-10, method="LSODA"):
     fmu.enterInitializationMode()
     for key, value in params.items():
         fmu.setReal([vr[key]], [value])
-    fmu.setReal([vr[name]], [float(inp[name][0])])
+    fmu.setReal([vr[name] for name in names], [float(inp[name][0]) for name in names])
     fmu.exitInitializationMode()
     fmu.newDiscreteStates()
     fmu.enterContinuousTimeMode()
@@ -190,7 +208,7 @@ def per_evaluation_master(mission, rtol=1e-10, method="LSODA"):
 
     def rhs(t, y):
         fmu.setTime(t)
-        fmu.setReal([vr[name]], [float(np.interp(t, inp["time"], inp[name]))])
+        fmu.setReal([vr[name] for name in names], [float(np.interp(t, inp["time"], inp[name])) for name in names])
         y, dy = np.ascontiguousarray(y, dtype=float), np.zeros(n)
         fmu.setContinuousStates(y.ctypes.data_as(POINTER(c_double)), n)
         fmu.getDerivatives(dy.ctypes.data_as(POINTER(c_double)), n)
@@ -209,7 +227,8 @@ def per_evaluation_master(mission, rtol=1e-10, method="LSODA"):
     fmu.freeInstance()
     shutil.rmtree(fmu.unzipDirectory, ignore_errors=True)
     y_out = np.array(y_out)
-    return np.array(t_out), y_out[:, 0], y_out[:, 1]
+    states = [derivative.variable.derivative.name for derivative in md.derivatives]
+    return (np.array(t_out), *(y_out[:, states.index(name)] for name in ("x", "y", "z")))
 
 
 def interpolated(rtols=(1e-4, 1e-6, 1e-8, 1e-10)):

@@ -76,3 +76,21 @@ def test_a_master_that_gives_the_ramp_as_a_rate_flies_the_ramp_itself(fmu):
     held = simulate_fmu(path, fmi_type="CoSimulation", stop_time=STOP, output_interval=1, input=RAMP,
                         start_values={"tolerance": 1e-12}, output=["x", "z"])
     assert error_and_target(held, reference, rtol)[0] > 0.1  # holding the ramp's values is another flight
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+@pytest.mark.parametrize("rtol", [1e-4, 1e-7, 1e-10])
+def test_the_manoeuvre_out_of_the_plane_in_fmpy_cvode_is_within_the_target(fmu, version, rtol):
+    """bench/model_exchange.py's manoeuvre (the paper's saw-tooth with the rudder at +-10 deg, the battery rolled
+    +-0.2 rad and a 0.2 m/s cross current: it turns, rolls and drifts) in fmpy's CVODE against the co-simulation
+    held as the master holds the inputs, x, y and z, within the same target as the ramp (at rtol 1e-8 it is
+    not: docs/model-exchange.md)."""
+    import sys
+    sys.path.insert(0, str(REPO / "bench"))
+    import model_exchange as bench
+    reference = bench.held_reference(version, "manoeuvre")
+    run = bench.fmpy_flight(version, "manoeuvre", "ModelExchange", solver="CVode", relative_tolerance=rtol,
+                            record_events=False)
+    assert np.ptp(reference[2]) > 300.0  # carried and turned across its start heading
+    error, target = bench.error(run, reference), max(10 * rtol * bench.distance(reference), 1e-6)
+    assert error <= target, (error, target)
