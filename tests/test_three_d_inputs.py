@@ -32,16 +32,19 @@ def slave(fmu, tmp_path):
 
 
 def test_commands_beyond_the_servos_ends_are_clamped_with_a_logged_warning(slave):
+    """The command stays as it was set (an input reads back its value); the servo stops at its end, and the
+    warning says where."""
     s = slave
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
-    s.setReal([s.vr["rudder_angle"]], [0.7])  # a start value beyond the end: clamped when leaving initialization
+    s.setReal([s.vr["rudder_angle"]], [0.7])  # a start value beyond the end: warned of when leaving initialization
+    assert s.messages == []  # (its limit may still be set after it)
     s.exitInitializationMode()
-    assert s.getReal([s.vr["rudder_angle"]]) == [P["rudder_limit"]]
+    assert s.getReal([s.vr["rudder_angle"]]) == [0.7]
     assert any("rudder_angle 0.7 rad is outside [-rudder_limit, rudder_limit] = [-0.45, 0.45] rad; clamped to 0.45 rad"
                in m and m.startswith("[WARNING]") for m in s.messages), s.messages
     s.setReal([s.vr["battery_roll"]], [-1.0])  # fmi2Warning: fmpy does not raise
-    assert s.getReal([s.vr["battery_roll"]]) == [-P["battery_roll_limit"]]
+    assert s.getReal([s.vr["battery_roll"]]) == [-1.0]
     assert "battery_roll -1 rad is outside [-battery_roll_limit, battery_roll_limit] = [-0.52, 0.52] rad; clamped to " \
            "-0.52 rad" in s.messages[-1]
     said = len(s.messages)
@@ -49,6 +52,65 @@ def test_commands_beyond_the_servos_ends_are_clamped_with_a_logged_warning(slave
     assert s.getReal([s.vr["rudder_angle"]]) == [-0.2] and len(s.messages) == said
     s.doStep(0.0, 10.0)
     assert np.isfinite(s.getReal([s.vr["y"]])[0])
+
+
+def test_a_command_beyond_its_end_flies_as_the_end(fmu):
+    for name, beyond, end, params in (("rudder_angle", 0.7, P["rudder_limit"], {}),
+                                      ("battery_roll", -1.0, -P["battery_roll_limit"], BATTERY)):
+        clamped = flight(fmu, 100, 10.0, params, {name: beyond, "ballast_mass": 2.2})
+        at_the_end = flight(fmu, 100, 10.0, params, {name: end, "ballast_mass": 2.2})
+        assert abs(clamped["yaw"][-1]) > 0.1 and all(np.array_equal(clamped[n], at_the_end[n]) for n in STATES), name
+
+
+@pytest.mark.parametrize("name, start, slope, params", [
+    ("rudder_angle", -0.6, 0.002, {}),
+    ("battery_roll", -0.9, 0.004, BATTERY),
+    ("ballast_mass", -1.0, 0.01, {}),
+])
+def test_a_ramp_from_beyond_a_servos_end_flies_alike_at_any_communication_step(fmu, name, start, slope, params):
+    """A command ramped from beyond its end (value and slope at every point) comes back within it where the
+    command itself does, whatever the points: the FMU once stored the command clamped and kept its slope, so
+    that the ramp started again from the end at every point (the rudder's flight 81 m apart in y between 0.5 s
+    and 300 s steps)."""
+    command = {name: ramp(start, slope)}
+    if name != "ballast_mass":
+        command["ballast_mass"] = 2.2
+    params = dict(params, tolerance=1e-9)
+    flights = [flight(fmu, 300, step, params, command, STATES)[-1] for step in (0.5, 5.0, 50.0, 300.0)]
+    for n in ("x", "y", "z", "yaw", "roll", "tank_mass"):
+        values = [f[n] for f in flights]
+        assert max(values) - min(values) < 1e-6, (n, values)
+
+
+def test_a_command_set_before_its_limit_in_initialization_flies_against_the_limit_set_after(fmu, tmp_path):
+    """In initialization a master sets values in any order (fmpy sets the inputs before the parameters): the
+    command is held to the limit in force when the flight starts."""
+    folder = extract(str(fmu), str(tmp_path / "fmu"))
+    md = read_model_description(str(tmp_path / "fmu" / "modelDescription.xml"))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+
+    def fly(order):
+        messages = []
+        s = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier="Glider", instanceName="order")
+        s.instantiate(loggingOn=False, callbacks=_callbacks(messages))
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        for name, value in order:
+            s.setReal([vr[name]], [value])
+        s.exitInitializationMode()
+        s.doStep(0.0, 200.0)
+        result = s.getReal([vr["yaw"], vr["tank_mass"], vr["battery_roll_angle"]])
+        s.terminate()
+        s.freeInstance()
+        return result, messages
+
+    commands = [("rudder_angle", 0.8), ("battery_roll", 0.8), ("ballast_mass", 3.0)]
+    limits = [("rudder_limit", 1.0), ("battery_roll_limit", 1.0), ("tank_capacity", 4.0), ("battery_mass", 9.0),
+              ("battery_z", 0.05)]
+    after, said_after = fly(commands + limits)
+    before, said_before = fly(limits + commands)
+    assert after == before and said_after == said_before == []
+    assert before[1] == pytest.approx(3.0, abs=1e-6) and before[2] == pytest.approx(0.8, abs=1e-9)
 
 
 def test_non_finite_new_inputs_and_rates_are_refused_and_change_nothing(slave):

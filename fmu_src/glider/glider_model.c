@@ -141,20 +141,21 @@ static double clamped(const double *values, unsigned vr, double x) {
     return x;
 }
 
-/* Clamp the command *x of input vr into its range; 1 if it had to be clamped, with the warning logged. */
-static int clamp_command(const Model *m, const char *function, const double *values, unsigned vr, double *x) {
+/* 1 if the command x of input vr is beyond its servo's end, with the warning logged. The command is kept
+ * as it is: the physics clamps it wherever it is evaluated (a ramp that starts beyond an end comes back
+ * within it where the command itself does, at a located kink, whatever the communication points). */
+static int warn_if_clamped(const Model *m, const char *function, const double *values, unsigned vr, double x) {
     for (unsigned i = 0; i < sizeof CLAMPED / sizeof CLAMPED[0]; i++) {
         const ClampedInput *c = &CLAMPED[i];
-        double given = *x, limit = values[c->limit_vr], lo = c->symmetric ? -limit : 0.0;
-        if (c->vr != vr || clamped(values, vr, given) == given) continue;
-        *x = clamped(values, vr, given);
+        double limit = values[c->limit_vr], lo = c->symmetric ? -limit : 0.0, flown = clamped(values, vr, x);
+        if (c->vr != vr || flown == x) continue;
         if (c->symmetric)
             log_message(m, FMU_WARNING, LOG_WARNING, "%s: %s %g %s is outside [-%s, %s] = [%g, %g] %s; clamped to %g %s",
-                        function, VARIABLES[vr].name, given, c->unit, VARIABLES[c->limit_vr].name,
-                        VARIABLES[c->limit_vr].name, lo, limit, c->unit, *x, c->unit);
+                        function, VARIABLES[vr].name, x, c->unit, VARIABLES[c->limit_vr].name,
+                        VARIABLES[c->limit_vr].name, lo, limit, c->unit, flown, c->unit);
         else
             log_message(m, FMU_WARNING, LOG_WARNING, "%s: %s %g %s is outside [0, %s = %g %s]; clamped to %g %s",
-                        function, VARIABLES[vr].name, given, c->unit, VARIABLES[c->limit_vr].name, limit, c->unit, *x,
+                        function, VARIABLES[vr].name, x, c->unit, VARIABLES[c->limit_vr].name, limit, c->unit, flown,
                         c->unit);
         return 1;
     }
@@ -408,14 +409,10 @@ FmuStatus model_exit_initialization(Model *m, const char *function) {
         LOG_ERROR_MSG(m, "%s: %s", function, problem);
         return FMU_ERROR;
     }
+    /* the commands against their servos' final limits (in initialization a limit may be set after its command) */
     FmuStatus status = FMU_OK;
-    for (unsigned i = 0; i < sizeof CLAMPED / sizeof CLAMPED[0]; i++) {
-        double command = k->values[CLAMPED[i].vr];
-        if (clamp_command(m, function, k->values, CLAMPED[i].vr, &command)) {
-            k->values[CLAMPED[i].vr] = command;
-            status = FMU_WARNING;
-        }
-    }
+    for (unsigned i = 0; i < sizeof CLAMPED / sizeof CLAMPED[0]; i++)
+        if (warn_if_clamped(m, function, k->values, CLAMPED[i].vr, k->values[CLAMPED[i].vr])) status = FMU_WARNING;
     /* A master's tolerance is taken only when it is tighter than the FMU's `tolerance` parameter:
      * masters pass a tolerance whatever their user configured (0.1 and 1e-4 are common defaults),
      * and a looser one would degrade the flight silently. A user who wants a looser tolerance sets
@@ -483,7 +480,8 @@ FmuStatus model_set(Model *m, const char *function, VariablePhase phase, const u
     FmuStatus status = FMU_OK;
     for (size_t i = 0; i < n; i++) {
         double x = value[i];
-        if (clamp_command(m, function, k->values, vr[i], &x)) status = FMU_WARNING;
+        /* in initialization its limit may still change: model_exit_initialization warns against the final one */
+        if (phase != PHASE_BEFORE_INITIALIZED && warn_if_clamped(m, function, k->values, vr[i], x)) status = FMU_WARNING;
         int j = input_index(vr[i]);
         if (j >= 0) {
             /* A new value starts a new staircase step, or a new ramp. */

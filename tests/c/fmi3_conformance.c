@@ -302,7 +302,7 @@ static void case_same_refusals_as_fmi2(void) {
         {"below min", VR_m_h, -1.0, 0},           {"above max", VR_tolerance, 0.5, 0},
         {"NaN command", VR_ballast_mass, NAN, 0}, {"output", VR_x, 1.0, 1},
         {"fixed parameter", VR_m_h, 30.0, 1},     {"command clamped", VR_ballast_mass, 99.0, 1},
-        {"negative command", VR_ballast_mass, -0.5, 0},
+        {"negative command", VR_ballast_mass, -0.5, 1},
         {"non-positive density", VR_density_offset, -2000.0, 0},
     };
     char message2[1024];

@@ -254,14 +254,10 @@ static void case_bad_values(void) {
     EXPECT_REJECTED(set(c, VR_tolerance, 0.5));  /* above its max */
     EXPECT_REJECTED(set(c, VR_ballast_mass, NAN));
     EXPECT(get(c, VR_ballast_mass) == 2.2, "a rejected NaN changed the command");
-    /* out-of-range commands are clamped with a warning, logged with logging off */
-    int before = log_count;
-    EXPECT_STATUS(set(c, VR_ballast_mass, -0.5), fmi2Warning);
-    EXPECT(log_count > before && last_status == fmi2Warning, "no warning for a negative ballast");
-    EXPECT(get(c, VR_ballast_mass) == 0.0, "a negative command was not clamped to 0");
-    EXPECT_STATUS(set(c, VR_ballast_mass, 99.0), fmi2Warning);
-    EXPECT(get(c, VR_ballast_mass) == 2.5, "an over-capacity command was not clamped to the capacity");
-    EXPECT_MESSAGE_CONTAINS("clamped");
+    /* out-of-range commands are kept as set, and the servo stops at its end; in initialization, where the
+     * limit may still be set after the command, the warning comes when it ends (below) */
+    EXPECT_STATUS(set(c, VR_ballast_mass, -0.5), fmi2OK);
+    EXPECT(get(c, VR_ballast_mass) == -0.5, "a command did not read back as it was set");
     /* parameters that only fail together are caught at the end of initialization, and can be fixed */
     EXPECT_STATUS(set(c, VR_v, 0.0), fmi2OK);
     EXPECT_REJECTED(api.fmi2ExitInitializationMode(c));
@@ -278,13 +274,20 @@ static void case_bad_values(void) {
     set(c, VR_tank_capacity, 0.0);
     EXPECT_REJECTED(api.fmi2ExitInitializationMode(c));
     set(c, VR_tank_capacity, 2.5);
-    set(c, VR_ballast_mass, 2.2);
-    EXPECT_STATUS(api.fmi2ExitInitializationMode(c), fmi2OK);
+    set(c, VR_ballast_mass, 99.0);
+    /* the command against its final limit, with a warning, logged with logging off */
+    int before = log_count;
+    EXPECT_STATUS(api.fmi2ExitInitializationMode(c), fmi2Warning);
+    EXPECT(log_count > before && last_status == fmi2Warning, "no warning for an over-capacity ballast");
+    EXPECT_MESSAGE_CONTAINS("clamped");
+    EXPECT(get(c, VR_tank_mass) == 2.5, "an over-capacity command did not fill the tank to its capacity");
     EXPECT_STATUS(api.fmi2DoStep(c, 0, 10, fmi2True), fmi2OK);
     EXPECT(isfinite(get(c, VR_x)), "the repaired instance did not fly");
-    /* during the flight too */
+    EXPECT(get(c, VR_tank_mass) == 2.5, "the tank left its capacity under an over-capacity command");
+    /* during the flight the warning comes when the command is set */
     EXPECT_REJECTED(set(c, VR_ballast_mass, -INFINITY));
     EXPECT_STATUS(set(c, VR_ballast_mass, 3.0), fmi2Warning);
+    EXPECT(get(c, VR_ballast_mass) == 3.0, "a command did not read back as it was set");
     EXPECT_STATUS(api.fmi2DoStep(c, 10, 10, fmi2True), fmi2OK);
     api.fmi2FreeInstance(c);
 }
