@@ -19,7 +19,7 @@ SETTLE_TIME = 60.0  # s
 TANK_AT_REST = 1e-6  # kg/s
 SUMMARY_STEP = 1.0  # s: the grid the summary is made on, whatever the output step
 # The outputs the summary reads (the summary grid records only these)
-SUMMARY_OUTPUTS = ("x", "z", "theta", "speed", "alpha", "glide_path_angle", "tank_mass", "tank_mass_rate",
+SUMMARY_OUTPUTS = ("x", "y", "z", "theta", "speed", "alpha", "glide_path_angle", "tank_mass", "tank_mass_rate",
                    "net_buoyancy")
 TRIM_MASS_DECIMALS = 9  # kg: a tank at rest is its command to about 1e-12 kg; one trim per command
 ANGLES = ("glide_path_angle", "theta", "alpha")
@@ -63,6 +63,17 @@ def _angle_stats(values):
     return {k: (v + shift if k != "std" else v) for k, v in stats.items()}
 
 
+def distance_over_ground(results, first, last):
+    """The horizontal distance flown from sample first to last: in the vertical plane x's change (the 2-D
+    model's, signed), out of it the length of the track over ground in (x, y), sampled as results is (x
+    alone would count a turn's way back as negative)."""
+    x = results["x"][first:last + 1]
+    y = results["y"][first:last + 1] if "y" in results.dtype.names else None
+    if y is None or np.all(y == y[0]):
+        return float(x[-1] - x[0])
+    return float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+
+
 def _stats(values):
     return dict(mean=float(np.mean(values)), std=float(np.std(values)),
                 min=float(np.min(values)), max=float(np.max(values)))
@@ -74,14 +85,14 @@ def summarize_glides(results, params=None, fmu=DEFAULT_FMU, progress=False, sche
     battery_roll) a schedule drives (compare_with_trim)."""
     p = parameter_defaults()
     p.update(params or {})
-    t, x, z = results["time"], results["x"], results["z"]
+    t, z = results["time"], results["z"]
     summary = []
     found = glides(results)
     for kind, first, last in each(found, len(found), "summary", "glide", progress):
         entry = dict(kind=kind, start=float(t[first]), end=float(t[last]),
                      duration=float(t[last] - t[first]),
                      depth_change=float(z[last] - z[first]),
-                     horizontal_distance=float(x[last] - x[first]),
+                     horizontal_distance=distance_over_ground(results, first, last),
                      checked=bool(t[last] - t[first] >= MIN_GLIDE_DURATION))
         steady = steady_indices(results, first, last)
         if len(steady) >= 2:
@@ -127,9 +138,9 @@ def compare_with_trim(summary, params=None, fmu=DEFAULT_FMU, scheduled=()):
 
 
 def mission_totals(results):
-    t, x, z = results["time"], results["x"], results["z"]
+    t, z = results["time"], results["z"]
     pumped = float(np.sum(np.abs(np.diff(results["tank_mass"]))))
-    distance = float(x[-1] - x[0])
+    distance = distance_over_ground(results, 0, len(t) - 1)
     duration = float(t[-1] - t[0])
     return dict(duration=duration, horizontal_distance=distance,
                 max_depth=float(np.max(z)), min_depth=float(np.min(z)),

@@ -418,14 +418,14 @@ def print_summary(summary, out=None, verb="flew"):
     from .analysis import wrap_angle
     out = out or sys.stdout
     totals, flight = summary["totals"], summary["flight"]
-    print(f"{verb} {totals['duration']:.0f} s: {totals['horizontal_distance']:.1f} m forward, "
+    print(f"{verb} {totals['duration']:.0f} s: {totals['horizontal_distance']:.1f} m over ground, "
           f"depth {totals['min_depth']:.2f} .. {totals['max_depth']:.2f} m, "
           f"pumped {totals['pumped_water_mass']:.2f} kg of water", file=out)
     every = flight.get("summary_step")
     if every is not None and every != flight["step"]:
         print(f"(summarized from the flight every {number(every)} s; results.csv holds every "
               f"{number(flight['step'])} s)", file=out)
-    print(f"{'glide':6} {'start s':>8} {'length s':>8} {'dz m':>8} {'dx m':>8} {'speed m/s':>10} "
+    print(f"{'glide':6} {'start s':>8} {'length s':>8} {'dz m':>8} {'dist m':>8} {'speed m/s':>10} "
           f"{'trim':>8} {'path deg':>9} {'trim':>7} {'pitch deg':>9} {'trim':>7}", file=out)
     deg = lambda a: math.degrees(wrap_angle(a))  # noqa: E731
     for g in summary["glides"]:

@@ -173,12 +173,14 @@ def run_sample(index, sample, cycles=2, step=1.0, stop_cap=STOP_CAP, fmu=str(DEF
         if not glides:
             raise MissionFailed("no glide reached a steady part")
         distance_km = totals["horizontal_distance"] / 1000.0
+        if not distance_km > 0:
+            raise MissionFailed(f"it flew {number(totals['horizontal_distance'])} m: no distance to pump per km over")
         pumped_litres = totals["pumped_water_mass"] / water_density(p) * 1000.0  # the tank takes in the sea water
         row.update(status="ok", error="",
                    mean_horizontal_speed=totals["mean_horizontal_speed"],
                    mean_glide_path_angle=float(np.mean([abs(g["steady"]["glide_path_angle"]["mean"]) for g in glides])),
                    distance_per_cycle=totals["horizontal_distance"] / cycles,
-                   pump_volume_per_km=pumped_litres / distance_km if distance_km > 0 else math.inf)
+                   pump_volume_per_km=pumped_litres / distance_km)
         if warnings:
             raise MissionFailed(f"the FMU warned: {warnings[0]}")
     except Exception as error:  # noqa: BLE001 (a failed sample is data, not the end of the sweep)

@@ -88,6 +88,19 @@ def test_a_long_flight_at_the_held_rudder_settles_on_trims_spiral(turns, degrees
     assert "left the plane" in flown
 
 
+def test_a_turning_flights_summary_measures_its_way_over_ground(turns):
+    """summary.json's distances out of the plane are along the track over ground, x and y: x alone (as in the
+    plane) made a circling glider's mean horizontal speed 0.085 m/s, and its glides' distances negative."""
+    _, folder, _ = turns[10]
+    summary = json.loads((folder / "summary.json").read_text())
+    flown = results_io.read_csv(folder / "results.csv")
+    spiral = steady_spiral(2.2, math.radians(10))
+    over_ground = spiral.turn_radius * abs(spiral.turn_rate)  # no current
+    assert summary["totals"]["mean_horizontal_speed"] == pytest.approx(over_ground, rel=0.02)
+    assert abs(flown["x"][-1] - flown["x"][0]) < 0.5 * summary["totals"]["horizontal_distance"]  # it circled
+    assert all(glide["horizontal_distance"] > 0 for glide in summary["glides"])
+
+
 def test_the_two_turns_mirror(turns):
     """Rudder +10 and -10 deg: the same speed, pitch, descent; turn rate, roll, side-slip and the track's
     lateral position opposite (the start heads north: east is the lateral axis)."""

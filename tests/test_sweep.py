@@ -30,6 +30,18 @@ def test_twenty_samples_on_a_local_dask_cluster_give_the_serial_table(fmu):
     assert fast["mean_horizontal_speed"] > slow["mean_horizontal_speed"]
 
 
+def test_a_turning_gliders_figures_are_over_ground(fmu):
+    """An asymmetric glider (its lift yaws it, K_MY_alpha) circles on every glide: its mission's speed and
+    distance are along its track over ground. Along x alone they were 0.089 and -0.011 m/s, and the water
+    pumped per km infinite."""
+    samples = [dict(K_MY_alpha=10.0), dict(K_MY_alpha=20.0)]
+    rows = sweep.run_sweep(samples, serial=True, progress=False)
+    assert all(r["status"] == "ok" for r in rows), [r["error"] for r in rows]
+    for r in rows:
+        assert 0.2 < r["mean_horizontal_speed"] < 0.5 and r["distance_per_cycle"] > 50, r
+        assert np.isfinite(r["pump_volume_per_km"]) and r["pump_volume_per_km"] > 0, r
+
+
 def test_an_impossible_sample_is_recorded_as_failed_and_the_sweep_finishes(fmu, tmp_path):
     run = subprocess.run([sys.executable, "-m", "harness", "sweep", "--vary", "v=0:0.0274", "--grid", "3",
                           "--no-progress", "--output-dir", str(tmp_path)], cwd=REPO, capture_output=True, text=True,
