@@ -76,7 +76,9 @@ class SteadySpiral:
         return abs(math.remainder(self.pitch, 2 * math.pi)) > math.pi / 2
 
     def as_dict(self):
-        return dict(asdict(self), theta=self.theta, glide_path_angle=self.glide_path_angle)
+        """For JSON, which has no infinity: a spiral that does not turn has turn_radius None."""
+        radius = self.turn_radius if math.isfinite(self.turn_radius) else None
+        return dict(asdict(self), turn_radius=radius, theta=self.theta, glide_path_angle=self.glide_path_angle)
 
 
 def _params(params):

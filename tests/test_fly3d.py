@@ -285,6 +285,18 @@ def test_a_raised_limit_lets_the_command_through(fmu, tmp_path):
     assert run.returncode == 0 and "rudder +0.523599 rad (+30.000 deg)" in run.stdout, run.stderr
 
 
+def test_a_flight_whose_steering_turns_nothing_is_summarized_with_no_radius(fmu, tmp_path):
+    """The battery rolled on the default glider (its battery has no mass): the spiral the summary compares with
+    does not turn, and its radius is null in summary.json (JSON has no infinity: fly once stopped on it with an
+    internal error)."""
+    out = tmp_path / "out"
+    run = harness("fly", "--stop-time", 600, "--battery-roll", 15, "--output-dir", out, "--no-progress")
+    assert run.returncode == 0, run.stderr
+    trim = json.loads((out / "summary.json").read_text())["glides"][0]["trim"]
+    assert trim["turn_rate"] == 0.0 and trim["turn_radius"] is None
+    assert harness("check", out).returncode == 0
+
+
 def test_trim_says_no_turn_when_the_commands_move_nothing_that_turns(fmu):
     """The default glider's battery has no mass (battery_mass = 0): rolling it turns nothing, and trim says so
     rather than a turn rate of round-off on a circle of 1e42 m."""
