@@ -231,8 +231,10 @@ def linear_stability(glide, params=None, fmu=DEFAULT_FMU):
     x and z do not act back on the motion under water and the tank is at rest, so the block of theta, the
     momenta and the battery's offset decides: stable when every real part is negative."""
     start = plane_params(params)
+    # every start value of the motion the glide's (a user's roll0 or V0 would linearize another state)
     start.update(theta0=glide.theta, U0=glide.speed * math.cos(glide.alpha),
-                 W0=glide.speed * math.sin(glide.alpha), Q0=0.0, z0=linearization_depth(params))
+                 W0=glide.speed * math.sin(glide.alpha), Q0=0.0, z0=linearization_depth(params),
+                 roll0=0.0, V0=0.0, P0=0.0, R0=0.0)
     # the vertical plane's motion: the third dimension's states do not act on it to first order about a
     # glide in the plane (the 3-D glider's lateral modes are apart: tests/test_three_d.py)
     return _stability(start, {"ballast_mass": glide.ballast_mass}, PLANE_STATES, fmu,

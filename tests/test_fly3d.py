@@ -47,6 +47,18 @@ def test_trim_with_the_rudder_amidships_is_the_planes_trim_exactly(fmu):
         assert run.returncode == 0 and run.stdout == plane.stdout, (extra, run.stdout, run.stderr)
 
 
+def test_trim_does_not_depend_on_the_start_values(fmu):
+    """The steady motion and its stability are the glider's, not its start's: trim linearized the glide in the
+    plane at the user's roll0 and V0 (roll0 = 3 rad made the default dive "UNSTABLE", and the spiral at 10 deg
+    of rudder then "no stable steady glide")."""
+    for steering in ((), ("--rudder", 10)):
+        plain = harness("trim", "--ballast-mass", 2.2, *steering)
+        assert plain.returncode == 0, plain.stderr
+        for start in (("roll0=3.0",), ("V0=1",), ("roll0=1", "P0=0.1", "R0=0.3")):
+            run = harness("trim", "--ballast-mass", 2.2, *steering, *(a for s in start for a in ("--param", s)))
+            assert run.returncode == 0 and run.stdout == plain.stdout, (steering, start, run.stdout, run.stderr)
+
+
 @pytest.fixture(scope="module")
 def turns(fmu, tmp_path_factory):
     """trim and a 1500 s fly at a held rudder of +10 and -10 deg, diving at 2.2 kg."""
