@@ -107,3 +107,29 @@ def test_energy_is_conserved_while_a_long_hull_bobs_and_pitches_through_the_wate
         scale = 0.5 * (params["m_h"] + 0.8) * 0.8 ** 2
         drifts.append(np.max(np.abs(r["mechanical_energy"] - r["mechanical_energy"][0])) / scale)
     assert drifts[0] < 1e-6 and drifts[1] < drifts[0] / 10, drifts
+
+
+@pytest.mark.parametrize("hull_height", [0.213, 1e-2, 1e-3, 1e-4, 1e-5])
+def test_the_spread_buoyancy_keeps_its_digits_in_a_thin_surface_layer(fmu, hull_height):
+    """The buoyancy and its moment of a 1.5 m hull pitched through the waterline, from the FMU's derivatives at
+    rest (weight less buoyancy along z, and the moment about the CB), against quadrature over its sections, for a
+    surface layer from the hull's height down to 10 microns. Integrated about the CB's own xi (thousands of layer
+    heights away from the layer), the layer's polynomials once lost every digit: at 1e-4 m a negative volume."""
+    tank, z, theta = 0.5, 0.1, 0.4
+    p = dict(parameter_defaults(), **dict(AFLOAT, hull_height=hull_height), x_CB_tank_empty=0.6, x_CB_tank_full=0.6)
+    L, M = p["hull_length"], p["m_h"] + tank
+    waterline = (z - p["surface_z"]) / math.sin(theta)  # the section in the middle of the layer
+    edges = [waterline - hull_height / (2 * math.sin(theta)), waterline, waterline + hull_height / (2 * math.sin(theta))]
+    f = lambda s: smooth((z - s * math.sin(theta) - p["surface_z"]) / hull_height + 0.5)  # noqa: E731
+    fraction = quad(f, -L / 2, L / 2, points=edges, epsabs=1e-14, epsrel=1e-13, limit=200)[0] / L
+    arm = quad(lambda s: s * f(s), -L / 2, L / 2, points=edges, epsabs=1e-14, epsrel=1e-13, limit=200)[0] / L
+    assert 0.3 < fraction < 0.9  # through the waterline
+    x_cm = (p["m_h"] * p["x_CB_h"] + tank * p["x_CB_tank_empty"]) / M
+    z_cm = p["m_h"] * p["z_CB_h"] / M
+    start = dict(p, z0=z, theta0=theta, U0=0.0, W0=0.0, Q0=0.0)
+    with ModelExchange(fmu, start, {"ballast_mass": tank}) as model:
+        rates = dict(zip(model.fmu.states, model.derivatives()))
+    g, buoyancy = p["g"], p["rho"] * p["v"]
+    assert rates["momentum_W"] == pytest.approx((M - buoyancy * fraction) * g * math.cos(theta), rel=1e-11, abs=1e-11)
+    moment = -M * g * (z_cm * math.sin(theta) + x_cm * math.cos(theta)) + buoyancy * g * arm * math.cos(theta)
+    assert rates["angular_momentum_CB"] == pytest.approx(moment, rel=1e-10, abs=1e-11)

@@ -151,13 +151,22 @@ static double polynomial_integral(const double *c, int degree, int j, double t1,
     return sum;
 }
 
+/* The smooth law's integrals over the surface layer, in xi itself (0 <= xi <= 1, where they are well
+ * conditioned): int f = F, int xi f = G, int F = H. */
+static double layer_F(double x) { return x * x * x * x * (2.5 + x * (-3.0 + x)); }
+static double layer_G(double x) { return x * x * x * x * x * (2.0 + x * (-2.5 + x * (6.0 / 7.0))); }
+static double layer_H(double x) { return x * x * x * x * x * (0.5 + x * (-0.5 + x * (1.0 / 7.0))); }
+
 /* The hull as a slender body of length L = hull_length along e1, centred on the CB: each section immersed by
  * the smooth law at its own depth, z + s R[2][0] = z - s sin(theta) (its roll does not change a round
  * section's immersion). Over the stretch [xi0 - a, xi0 + a] of xi that the sections span (a = |sin theta| L /
- * 2 h) the law's pieces are polynomials, integrated exactly in t = xi - xi0 (their Taylor coefficients at xi0)
- * and split at the kinks xi = 0 and 1: the mean fraction (1/2a) int f, the arm (1/L) int s f ds = sign L /
- * (4 a^2) int t f dt and the mean deficit (1/2a) int D. With L = 0, a level hull, or a hull wholly under water
- * (or out of it) they are the point law's at the CB, exactly. */
+ * 2 h) the law's pieces are polynomials, integrated exactly and split at the kinks xi = 0 and 1: the mean
+ * fraction (1/2a) int f, the arm (1/L) int s f ds = sign L / (4 a^2) int t f dt (t = xi - xi0) and the mean
+ * deficit (1/2a) int D. The pieces out of the water and under it in t, the surface layer in xi: expanded about
+ * an xi0 far from the layer (a thin layer under a long hull, hull_height 1e-4 m under 1.6 m: xi0 of some
+ * thousands) its polynomials' Taylor coefficients lost every digit to cancellation (a negative volume). With
+ * L = 0, a level hull, or a hull wholly under water (or out of it) they are the point law's at the CB,
+ * exactly. */
 void glider_immersion(const GliderParams *p, double z, double sin_theta, double *fraction, double *arm,
                       double *deficit_mean) {
     double xi = (z - p->surface_z) * p->inv_hull_height + 0.5;
@@ -168,12 +177,6 @@ void glider_immersion(const GliderParams *p, double z, double sin_theta, double 
         *deficit_mean = deficit(xi);
         return;
     }
-    double x = xi, x2 = x * x;
-    /* the middle piece (0 < xi < 1): f = 10 xi^3 - 15 xi^4 + 6 xi^5 and D = xi - 1/2 - xi^4 (5/2 - 3 xi + xi^2) */
-    double f[6] = {x2 * x * (10.0 + x * (-15.0 + 6.0 * x)), 30.0 * x2 * (1.0 - 2.0 * x + x2),
-                   30.0 * x - 90.0 * x2 + 60.0 * x2 * x, 10.0 - 60.0 * x + 60.0 * x2, -15.0 + 30.0 * x, 6.0};
-    double d[7] = {x - 0.5 - x2 * x2 * (2.5 + x * (-3.0 + x)), 1.0 - f[0], -f[1] / 2.0, -f[2] / 3.0, -f[3] / 4.0,
-                   -f[4] / 5.0, -f[5] / 6.0};  /* the piece's own polynomial, also where xi0 lies beyond it */
     double above[2] = {xi - 0.5, 1.0}, one = 1.0;  /* the pieces xi <= 0 (D = xi - 1/2, f = 0) and xi >= 1 (f = 1, D = 0) */
     double integral_f = 0.0, integral_tf = 0.0, integral_d = 0.0;
     double lo = -a, hi = a, kink0 = -xi, kink1 = 1.0 - xi;
@@ -182,11 +185,13 @@ void glider_immersion(const GliderParams *p, double z, double sin_theta, double 
         integral_d += polynomial_integral(above, 1, 0, lo, t2);
         lo = t2;
     }
-    if (lo < hi && lo < kink1) {  /* in the surface layer */
+    if (lo < hi && lo < kink1) {  /* in the surface layer, f = 10 xi^3 - 15 xi^4 + 6 xi^5, D = xi - 1/2 - F */
         double t2 = fmin(hi, kink1);
-        integral_f += polynomial_integral(f, 5, 0, lo, t2);
-        integral_tf += polynomial_integral(f, 5, 1, lo, t2);
-        integral_d += polynomial_integral(d, 6, 0, lo, t2);
+        double x1 = lo == kink0 ? 0.0 : xi + lo, x2 = t2 == kink1 ? 1.0 : xi + t2;
+        double f_12 = layer_F(x2) - layer_F(x1);
+        integral_f += f_12;
+        integral_tf += layer_G(x2) - layer_G(x1) - xi * f_12;
+        integral_d += 0.5 * (x2 * x2 - x1 * x1) - 0.5 * (x2 - x1) - (layer_H(x2) - layer_H(x1));
         lo = t2;
     }
     if (lo < hi) {  /* under water */
