@@ -242,6 +242,19 @@ def test_pitch_at_the_vertical_with_yaw_motion_is_refused_with_its_reason(fmu):
     assert np.max(np.abs(through["theta"])) > math.pi / 2 and np.all(through["roll"] == 0) and np.all(through["yaw"] == 0)
 
 
+def test_a_flight_stopped_with_the_flow_from_abeam_says_so(fmu):
+    """Found by random flights: a rudder's side force with nothing to hold the side-slip (K_beta 0) turns the flow
+    to abeam (U = W = 0), where the lift's direction in the plane of symmetry turns by 180 deg as the flow
+    crosses e2; the integrator chatters there until its steps run out, and the FMU now says why (it said "the
+    integrator needed more steps than allowed")."""
+    messages = []
+    params = dict(K_beta=0.0, K_delta=500.0, tolerance=1e-8, max_integrator_steps=5000)
+    with pytest.raises(Exception):
+        flight(fmu, 2, 2.0, params, dict(ballast_mass=2.2, rudder_angle=0.45), ("side_slip",), messages=messages)
+    assert any(m.startswith("[DISCARD]") and "the flow came from abeam (side-slip +-90 deg, U = W = 0)" in m
+               for m in messages), messages
+
+
 def test_a_kink_just_ahead_while_the_handover_damps_does_not_stop_the_flight(fmu):
     """Found by random flights: the battery roll and the rudder commanded beyond their limits and ramping
     (clamped, each a kink ahead), on a stiff, roll-unstable glider at a loose tolerance. A step cut short to land

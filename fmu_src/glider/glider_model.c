@@ -345,13 +345,31 @@ static int at_the_vertical(const Model *m) {
     return glider_attitude_singular(&pt, 1e-3);
 }
 
+/* Why a flight stopped with the flow from abeam, and whether it is so (the flow within 1e-6 of the body's
+ * e2): there the lift's and the side force's directions in the plane of symmetry, (W, 0, -U) / V_uw, turn
+ * by 180 deg as the flow crosses e2, and an integrator chatters on that discontinuity until its steps run out. */
+static const char *const ABEAM = "the flow came from abeam (side-slip +-90 deg, U = W = 0), where the lift's direction "
+                                 "in the plane of symmetry is undefined and the forces jump";
+
+static int flow_abeam(const Model *m) {
+    GliderPoint pt;
+    GliderInputs in = inputs_at(m, m->core.time);
+    glider_evaluate(&m->params, m->core.state, &in, &pt);
+    return pt.speed > 0.0 && pt.speed_uw <= 1e-6 * pt.speed;
+}
+
+/* What stopped an integration that did not reach its end, where the attitude or the flow says it. */
+static const char *why_stopped(const Model *m, const char *otherwise) {
+    return at_the_vertical(m) ? VERTICAL : flow_abeam(m) ? ABEAM : otherwise;
+}
+
 /* A value the model cannot give at these states (finite states far outside the model's range):
  * an error in model exchange, a discard in co-simulation (the master may roll back). */
 static FmuStatus not_finite(Model *m, const char *function, const char *name, double value) {
     FmuStatus status = m->host->model_exchange ? FMU_ERROR : FMU_DISCARD;
     log_message(m, status, status == FMU_ERROR ? LOG_ERROR : LOG_DISCARD, "%s: %s is %g at t = %.17g s: %s", function,
                 name, value, m->core.time,
-                at_the_vertical(m) ? VERTICAL : "the states and parameters are outside the range the model can evaluate");
+                why_stopped(m, "the states and parameters are outside the range the model can evaluate"));
     return status;
 }
 
@@ -552,7 +570,7 @@ FmuStatus model_do_step(Model *m, const char *function, double t, double h) {
     if (result != ODE_OK) {
         k->time = t_reached;
         log_message(m, FMU_DISCARD, LOG_DISCARD, "%s: stopped at t = %.17g s: %s", function, t_reached,
-                    at_the_vertical(m) ? VERTICAL : ode_status_message(result));
+                    why_stopped(m, ode_status_message(result)));
         return FMU_DISCARD;
     }
     k->time = t_end;
