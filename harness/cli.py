@@ -26,6 +26,7 @@ import importlib
 import json
 import math
 import os
+import re
 import signal
 import sys
 from dataclasses import dataclass
@@ -833,6 +834,9 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
+        # a negative number in any form is a value, not an option: argparse's own rule takes -1 and -.5 but not
+        # -1e-3, and `--rudder -1e-3` was refused as "expected one argument"
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message):
         self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")

@@ -292,6 +292,14 @@ def test_bad_steering_schedules_are_refused_in_one_line_with_nothing_written(fmu
     assert not out.exists()
 
 
+def test_a_negative_number_in_exponent_form_is_a_value(fmu):
+    """`--rudder -1e-3` is the value -1e-3 (argparse took -1 and -.5 as values but -1e-3 as an option, and refused
+    the command as "expected one argument")."""
+    spaced, joined = harness("trim", "--ballast-mass", 2.2, "--rudder", "-1e-3"), harness("trim", "--ballast-mass", 2.2,
+                                                                                        "--rudder=-1e-3")
+    assert spaced.returncode == 0 and spaced.stdout == joined.stdout and "turning to port" in spaced.stdout, spaced.stderr
+
+
 def test_a_raised_limit_lets_the_command_through(fmu, tmp_path):
     run = harness("trim", "--ballast-mass", 2.2, "--rudder", 30, "--param", "rudder_limit=0.6")
     assert run.returncode == 0 and "rudder +0.523599 rad (+30.000 deg)" in run.stdout, run.stderr
