@@ -107,6 +107,18 @@ def check_fmu_bounds(params, fmu, source):
     check_parameters(fmu_params(with_volume(params)), md, option=source)
 
 
+def note_inert_battery_roll(rec, params):
+    """A recorded battery roll on a glider whose battery it cannot move off the long axis: say so in one line (the
+    replay feeds it, and it turns nothing)."""
+    from .fmu import parameter_defaults
+    p = dict(parameter_defaults(), **params)
+    if rec.battery_roll is None or (p["battery_mass"] > 0 and p["battery_z"] != 0):
+        return
+    why = "battery_mass is 0" if not p["battery_mass"] > 0 else "battery_z is 0 (the battery on the long axis)"
+    note(f"{Path(rec.source).name}'s battery roll is fed to the FMU, but the glider's {why}: the roll moves no mass "
+         f"and turns nothing")
+
+
 def read(specs, cache_dir):
     from .recordings import load_recording
     recs = [load_recording(spec, cache_dir) for spec in specs]
@@ -133,6 +145,7 @@ def cmd_replay(args):
         params = glider(user, base=vehicle, source=f"--params {args.params}")
         title = f"--params {args.params.name}"
     check_fmu_bounds(params, fmu, "--params" if user is not None else f"--vehicle {args.vehicle or DEFAULT_VEHICLE}")
+    note_inert_battery_roll(rec, params)
     rows, surfaced = replay_to_folder(rec, params, args.output, fmu, title)
     print(format_scores(rows))
     if surfaced:

@@ -783,6 +783,21 @@ def test_a_recording_without_a_fin_replays_with_the_rudder_at_0_and_says_so_in_o
     assert table["heading"][0] == pytest.approx(table["heading_recorded"][0], abs=1e-12)
 
 
+def test_a_recorded_battery_roll_that_moves_no_mass_is_said_in_one_line(amadeus, tmp_path):
+    """The shallow Slocum's battery sits on its long axis (battery_z 0): a recorded battery roll is fed and turns
+    nothing, and replay says so (it said nothing, and replay.csv listed the roll as flown)."""
+    path = tmp_path / "rolled.csv"
+    part = amadeus.part(amadeus.time <= 600.0)
+    write_csv(path, replace(part, battery_roll=np.full_like(part.time, 0.1), navigation=None))
+    run = harness("replay", path, "--output-dir", tmp_path / "r")
+    assert run.returncode == 0, run.stderr
+    assert ("harness: note: rolled.csv's battery roll is fed to the FMU, but the glider's battery_z is 0 (the battery "
+            "on the long axis): the roll moves no mass and turns nothing") in run.stderr.splitlines()
+    plain = tmp_path / "plain.csv"
+    write_csv(plain, replace(part, battery_roll=None, navigation=None))
+    assert "battery roll" not in harness("replay", plain, "--output-dir", tmp_path / "p").stderr
+
+
 def test_local_north_and_east_of_a_fix():
     """WGS 84's meridian and parallel at 45 deg against the textbook series for a degree of each (111131.78 m
     and 78846.0 m per degree there), and the wrap at the antimeridian."""
