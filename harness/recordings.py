@@ -369,10 +369,15 @@ def _read_multidbd(spec, files, dbd):
     missing = [s for s in SLOCUM_REQUIRED if s not in names or _count(dbd, s)[0] < MIN_SAMPLES]
     pumps = {p: _count(dbd, p) for p in SLOCUM_PUMPS if p in names}
     moving = [p for p, (n, spread) in pumps.items() if n >= MIN_SAMPLES and spread > 1.0]
-    if not moving:
+    if not moving and not any(n for n, _ in pumps.values()):
         missing.append(" or ".join(SLOCUM_PUMPS))
     if missing:
         raise RecordingError(f"{spec}: lacks the sensor(s) {', '.join(missing)}")
+    if not moving:  # recorded, but too little of it, or a pump that never moves: nothing to replay
+        found = "; ".join(f"{p} has {n} samples spanning {spread:g} {SLOCUM_PUMPS[p]}" for p, (n, spread) in pumps.items()
+                          if n)
+        raise RecordingError(f"{spec}: its pump record does not move ({found}; a replay needs at least {MIN_SAMPLES} "
+                             f"samples spanning more than 1 cc)")
     pump = max(moving, key=lambda p: pumps[p])
     notes = []
     battery = "m_battpos" in names and _count(dbd, "m_battpos")[0] >= MIN_SAMPLES

@@ -449,6 +449,10 @@ def test_slocum_files_as_they_come(amadeus, tmp_path):
     ebd_only = RECORDINGS / "amadeus-2014-204-05-000.ebd"
     with pytest.raises(RecordingError, match="lacks the sensor"):
         load_recording(ebd_only)
+    # a pump that is recorded but never moves is said to be so, not missing
+    still = harness("replay", str(RECORDINGS / "sebastian-2014-204-05-001.[de]bd"), "--output-dir", tmp_path / "s")
+    refused(still, 1, "its pump record does not move (m_ballast_pumped has 39 samples spanning 0.494522 cc; a replay "
+                      "needs at least 20 samples spanning more than 1 cc)")
     refused(harness("replay", AMADEUS, "--cache-dir", tmp_path / "nowhere", "--output-dir", tmp_path / "out"), 1,
             "no cache folder")
     (tmp_path / "empty").mkdir()
