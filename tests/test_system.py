@@ -89,6 +89,55 @@ def test_controller_fmu_refuses_bad_values(fmu):
     slave.freeInstance()
 
 
+def controller_slave(messages=None):
+    from fmpy import read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from harness.engine import fmi2_callbacks, unzipped
+    md = read_model_description(str(CONTROLLER))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped(CONTROLLER)), modelIdentifier="BallastController",
+                      instanceName="controller")
+    slave.instantiate(callbacks=fmi2_callbacks(messages if messages is not None else []))
+    slave.vr = {v.name: v.valueReference for v in md.modelVariables}
+    return slave
+
+
+@pytest.mark.parametrize("bad, words", [
+    (dict(surface_depth=-1.0), "surface_depth -1 m and gps_depth 0.5 m must be at or below the surface"),
+    (dict(gps_depth=-1.0), "must be at or below the surface (0 m)"),
+    (dict(gps_depth=40.0), "gps_depth 40 m must not be deeper than surface_depth"),
+    (dict(heavy_mass=0.5), "heavy_mass 0.5 kg must be more than light_mass 0.56 kg"),
+    (dict(heading_gain=-1.0), "heading_gain -1 and heading_igain 0.02 must not be negative"),
+])
+def test_controller_fmu_refuses_parameters_no_mission_can_fly(fmu, bad, words):
+    """Found by fuzzing: above the surface no climb counted a yo or ended in a fix (the glider floated for ever),
+    with heavy at most light it never dived, with a negative gain it steered away from its waypoint."""
+    said = []
+    slave = controller_slave(said)
+    slave.setupExperiment()
+    slave.enterInitializationMode()
+    slave.setReal([slave.vr[name] for name in bad], list(bad.values()))
+    with pytest.raises(Exception, match="status 3"):
+        slave.exitInitializationMode()
+    assert any(words in m for m in said), said
+    slave.freeInstance()
+
+
+def test_a_climb_that_starts_above_surface_depth_is_no_yo(fmu):
+    """Found by fuzzing: with a segment over before the dive got below surface_depth (or a waypoint at the launch)
+    every climb counted a yo, and the mission ended without one."""
+    slave = controller_slave()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    names = ("cycles", "segment_time", "yos_per_segment", "surface_interval")
+    slave.setReal([slave.vr[n] for n in names], [2, 1, 1, 0])
+    slave.exitInitializationMode()
+    for t in range(7):
+        slave.setReal([slave.vr["depth"]], [0.1])
+        slave.doStep(t, 1.0)
+        assert slave.getReal([slave.vr["cycles_completed"]]) == [0.0]
+    slave.freeInstance()
+
+
 def test_ecos_flies_the_ssp_system_as_the_harness_flies_the_coupled_loop(harness_flights):
     direct, late = harness_flights
     before = set(Path(tempfile.gettempdir()).iterdir())

@@ -201,7 +201,9 @@ static void check_waypoints(Model *m, double t) {
 static void start_climb(Model *m, double t, int to_surface) {
     end_phase(m, DIVE);
     m->mode = MODE_CLIMBING;
-    m->yo_counted = 0;
+    /* a yo is a climb through surface_depth: one that starts above it (a segment ended before the dive got
+     * there, or a waypoint at the launch) is none */
+    m->yo_counted = m->values[VR_depth] <= m->values[VR_surface_depth];
     m->to_surface = to_surface;
     LOG_EVENT(m, "t = %g s: depth %g m, climbing%s", t, m->values[VR_depth], to_surface ? " to the surface" : "");
 }
@@ -363,6 +365,27 @@ FmuStatus model_exit_initialization(Model *m, const char *function) {
     if (!(v[VR_target_depth] > v[VR_surface_depth])) {
         LOG_ERROR_MSG(m, "%s: target_depth %g m must be deeper than surface_depth %g m", function,
                       v[VR_target_depth], v[VR_surface_depth]);
+        return FMU_ERROR;
+    }
+    /* depths a glider reaches: above the surface no climb would ever count a yo or end in a fix */
+    if (!(v[VR_surface_depth] >= 0.0) || !(v[VR_gps_depth] >= 0.0)) {
+        LOG_ERROR_MSG(m, "%s: surface_depth %g m and gps_depth %g m must be at or below the surface (0 m)", function,
+                      v[VR_surface_depth], v[VR_gps_depth]);
+        return FMU_ERROR;
+    }
+    if (!(v[VR_gps_depth] <= v[VR_surface_depth])) {
+        LOG_ERROR_MSG(m, "%s: gps_depth %g m must not be deeper than surface_depth %g m (a climb to the surface "
+                         "passes surface_depth first)", function, v[VR_gps_depth], v[VR_surface_depth]);
+        return FMU_ERROR;
+    }
+    if (!(v[VR_heavy_mass] > v[VR_light_mass])) {
+        LOG_ERROR_MSG(m, "%s: heavy_mass %g kg must be more than light_mass %g kg (else the glider never dives)",
+                      function, v[VR_heavy_mass], v[VR_light_mass]);
+        return FMU_ERROR;
+    }
+    if (!(v[VR_heading_gain] >= 0.0) || !(v[VR_heading_igain] >= 0.0)) {
+        LOG_ERROR_MSG(m, "%s: heading_gain %g and heading_igain %g must not be negative (a negative gain steers away "
+                         "from the course)", function, v[VR_heading_gain], v[VR_heading_igain]);
         return FMU_ERROR;
     }
     for (unsigned i = 0; i < sizeof WHOLE / sizeof WHOLE[0]; i++) {
