@@ -23,7 +23,7 @@ from .engine import Input
 from .cli import DEEPEST_OCEAN
 from .errors import FlightError, UsageError
 from .fmu import REPO
-from .validate import parse_numbers
+from .validate import number, parse_number, parse_numbers
 
 CONTROLLER_MD = REPO / "fmu_src" / "controller" / "modelDescription.xml"
 EARTH_RADIUS = 6371008.8  # m, the mean radius (IUGG): north and east of a route's first point, locally flat
@@ -86,11 +86,11 @@ def _rows(path, what, allowed, required_sets):
     if not path.is_file():
         raise UsageError(f"{what} {path}: no such file")
     try:
-        with open(path, newline="", encoding="utf-8-sig") as f:
-            lines = [line for line in f if line.strip() and not line.lstrip().startswith("#")]
+        with open(path, newline="", encoding="utf-8-sig") as f:  # (the file's line numbers, for the messages)
+            numbered = [(n, line) for n, line in enumerate(f, start=1) if line.strip() and not line.lstrip().startswith("#")]
     except UnicodeDecodeError:
         raise UsageError(f"{what} {path}: not a text file (UTF-8)") from None
-    reader = csv.reader(lines)
+    reader = csv.reader([line for _, line in numbered])
     header = [h.strip() for h in next(reader, [])]
     unknown = [h for h in header if h not in allowed]
     columns = " or ".join(",".join(s) for s in required_sets)
@@ -101,13 +101,17 @@ def _rows(path, what, allowed, required_sets):
     if not any(set(s) <= set(header) for s in required_sets):
         raise UsageError(f"{what} {path}: the header must name {columns} (got {','.join(header) or 'none'})")
     rows = []
-    for number, row in enumerate(reader, start=2):
+    for (number, _), row in zip(numbered[1:], reader):
         if len(row) != len(header):
             raise UsageError(f"{what} {path}: row {number} has {len(row)} values for {len(header)} columns")
-        try:
-            values = {h: float(v) for h, v in zip(header, row)}
-        except ValueError:
-            raise UsageError(f"{what} {path}: row {number} holds a value that is not a number: {','.join(row)}") from None
+        values = {}
+        for h, v in zip(header, row):
+            try:
+                values[h] = float(v)
+                if math.isfinite(values[h]):
+                    parse_number(v)  # plain decimal only, as on the command line (float() takes 1_0 for 10)
+            except ValueError:
+                raise UsageError(f"{what} {path}: row {number} holds a value that is not a number: {','.join(row)}") from None
         bad = [h for h, v in values.items() if not math.isfinite(v)]
         if bad:
             raise UsageError(f"{what} {path}: row {number}: {bad[0]} is not a finite number")
@@ -226,6 +230,7 @@ class Flown:
     currents: Currents
     bindings: dict
     wall_time: float = 0.0
+    fmi: int = 2  # the FMI version of the system flown (systems.SYSTEMS)
 
 
 def fly(route=None, current=None, stop_time=None, step=None, fmi=2, yos_per_segment=1, surface_interval=None,
@@ -250,7 +255,9 @@ def fly(route=None, current=None, stop_time=None, step=None, fmi=2, yos_per_segm
     current = current or uniform(0.0, 0.0)
     step = step or default_step
     stop = stop_time or (STOP_CAP if route is not None else default_stop)
-    stop = start + math.ceil((stop - start) / step - 1e-9) * step
+    if step > stop - start:
+        raise UsageError(f"the step {number(step)} s is longer than the mission's {number(stop - start)} s")
+    stop = start + math.ceil((stop - start) / step - 1e-9) * step  # whole steps, the last one past stop_time
     ended = {}
 
     def stop_when(t, outputs):
@@ -271,7 +278,7 @@ def fly(route=None, current=None, stop_time=None, step=None, fmi=2, yos_per_segm
     if rows["z"][-1] > DEEPEST_OCEAN:
         raise FlightError(f"the glider sank to {rows['z'][-1] / 1000:.1f} km by {rows['time'][-1]:.0f} s, deeper than "
                           f"any ocean: it cannot climb with the controller's light_mass")
-    return Flown(rows, recorded["controller"], route, current, bindings, clock.perf_counter() - began)
+    return Flown(rows, recorded["controller"], route, current, bindings, clock.perf_counter() - began, fmi)
 
 
 # ---- what a mission says
@@ -346,7 +353,7 @@ def summary(flown):
     distance = float(np.sum(np.hypot(np.diff(rows["north"]), np.diff(rows["east"]))))
     duration = float(t[-1] - t[0])
     return dict(
-        system=str(system.SYSTEMS[2].relative_to(REPO)), route=flown.route.source if flown.route else None,
+        system=str(system.SYSTEMS[flown.fmi].relative_to(REPO)), route=flown.route.source if flown.route else None,
         current=flown.currents.source, duration=duration, distance_over_ground=distance,
         mean_speed_over_ground=distance / duration if duration else 0.0,
         net_speed_over_ground=float(math.hypot(rows["north"][-1] - rows["north"][0], rows["east"][-1] - rows["east"][0])) / duration if duration else 0.0,
@@ -386,7 +393,7 @@ def write(flown, folder):
     info = summary(flown)
     (folder / "summary.json").write_text(json.dumps(info, indent=2) + "\n")
     plot_map(flown, folder / "map.png")
-    system.with_parameters(system.SYSTEMS[2], flown.bindings, folder / "mission.ssp")
+    system.with_parameters(system.SYSTEMS[flown.fmi], flown.bindings, folder / "mission.ssp")
     return info
 
 

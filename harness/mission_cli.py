@@ -4,6 +4,7 @@ route options are sweep's too (add_route_options, route_options): a sweep flies 
 
 from .cli import Subcommand, non_negative_float, positive_float, positive_int, register
 from .fmu import BUILDS, REPO
+from .validate import number
 
 DESCRIPTION = """\
 Fly the mission system (systems/mission.ssp: the glider and its mission controller) through the flight
@@ -49,11 +50,14 @@ def route_options(args, without="give --waypoints FILE"):
     route options; a route's options without a route are refused (`without` says what to do instead)."""
     from . import mission
     from .errors import UsageError
-    route = mission.read_waypoints(args.waypoints) if args.waypoints else None
-    if args.current_profile:
+    for option in ("waypoints", "current", "current_profile"):  # an empty value is a mistake, not the option left out
+        if getattr(args, option) is not None and not getattr(args, option).strip():
+            raise UsageError(f"--{option.replace('_', '-')} is given an empty value")
+    route = mission.read_waypoints(args.waypoints) if args.waypoints is not None else None
+    if args.current_profile is not None:
         current = mission.read_current_profile(args.current_profile)
     else:
-        current = mission.parse_current(args.current) if args.current else None
+        current = mission.parse_current(args.current) if args.current is not None else None
     given = [f"--{name.replace('_', '-')}" for name in STEERING if getattr(args, name) is not None]
     if route is None and given:
         raise UsageError(f"{' and '.join(given)} {'is an option' if len(given) == 1 else 'are options'} of a route: "
@@ -62,6 +66,10 @@ def route_options(args, without="give --waypoints FILE"):
         raise UsageError("--lookahead is line-of-sight guidance's: give --guidance line-of-sight too")
     controller = {"line_of_sight": 1} if args.guidance == "line-of-sight" else {}
     if args.lookahead is not None:
+        variable = mission.controller_variables()["lookahead"]  # its bound, before anything flies
+        if variable.max is not None and args.lookahead > float(variable.max):
+            raise UsageError(f"--lookahead {number(args.lookahead)} m is beyond the controller's bound of "
+                             f"{number(float(variable.max))} m")
         controller["lookahead"] = args.lookahead
     return route, current, dict(stop_time=args.stop_time, yos_per_segment=args.yos_per_segment or 1,
                                 surface_interval=args.surface_interval, controller=controller)

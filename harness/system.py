@@ -304,7 +304,12 @@ def _temporary_folder():
 
 
 def fly_ecos(stop_time, step=1.0, ssp=MISSION_SSP):
+    """COLUMNS of the system flown by Ecos (ecospy). ecospy 0.7.2 reports no FMU's refusal (init returns True and
+    no error with a controller that refused its parameters, and the flight goes on with that FMU's last outputs):
+    the system's first step is flown by the engine first, so that a refused system is refused here too, with the
+    FMU's reason (a refusal later in the flight Ecos does not show)."""
     from ecospy import EcosSimulation
+    fly_engine(step, step, ssp)
     names = [column.replace(".", "::") for column in COLUMNS.values()]
     times, values = [], []
     with _temporary_folder(), EcosSimulation(ssp_path=str(ssp), step_size=step) as sim:

@@ -218,6 +218,20 @@ def test_harness_mission_writes_the_track_the_modes_the_map_and_the_summary(fmu,
     assert "1 of 1 waypoints reached" in run.stdout
 
 
+def test_an_fmi3_mission_names_and_writes_the_fmi3_system(fmu, tmp_path):
+    """Found by fuzzing: --fmi 3 flew the FMI 3.0 twin but its summary named the FMI 2.0 system, and mission.ssp
+    held the FMI 2.0 FMUs."""
+    import json
+    import zipfile
+    route = tmp_path / "route.csv"
+    route.write_text("north,east\n0,0\n0,300\n")
+    run = run_cli("--waypoints", route, "--fmi", 3, "--stop-time", 100, "--output-dir", tmp_path / "out", "--no-progress")
+    assert run.returncode == 0, run.stderr
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["system"] == "systems/mission-fmi3.ssp"
+    with zipfile.ZipFile(tmp_path / "out" / "mission.ssp") as ssp, zipfile.ZipFile(ssp.open("resources/Glider.fmu")) as g:
+        assert 'fmiVersion="3.0"' in g.read("modelDescription.xml").decode()
+
+
 def test_a_route_in_latitude_and_longitude_is_flattened_about_its_launch_point(tmp_path):
     path = tmp_path / "route.csv"
     path.write_text("lat,lon\n54.0,7.0\n54.001,7.0\n54.0,7.001\n")
@@ -241,6 +255,10 @@ BAD = [
     ("current-profile", "depth,north,east\n0,0.1,0\n20,0.1,0\n10,0,0\n", "the depths must increase row by row"),
     ("current-profile", "depth,north,east\n0,0.1,0\n10,nan,0\n", "row 3: north is not a finite number"),
     ("current-profile", "depth,north,speed\n0,0.1,0\n", "unknown or repeated column(s) speed"),
+    # found by fuzzing: float() read 1_0 as 10 (the command line refuses it), and rows were counted without
+    # the comment and blank lines
+    ("current-profile", "depth,north,east\n0,1_0,0\n", "row 2 holds a value that is not a number: 0,1_0,0"),
+    ("waypoints", "north,east\n# the launch\n\n0,0\n# then\n0,x\n", "row 6 holds a value that is not a number"),
 ]
 
 
@@ -276,9 +294,16 @@ def test_a_bad_current_is_refused_in_one_line(tmp_path, command):
     (["--lookahead", "80"], "--lookahead is line-of-sight guidance's"),
     (["--guidance", "line-of-sight"], "--guidance is an option of a route: give --waypoints FILE"),
     (["--guidance", "line-of-sight", "--lookahead", "0"], "expected a positive number"),
+    # found by fuzzing: refused only by the controller, in flight (exit 1); an empty value was taken as no option
+    (["--guidance", "line-of-sight", "--lookahead", "1e12"], "--lookahead 1000000000000 m is beyond the controller's "
+                                                             "bound of 1000000000 m"),
+    (["--waypoints="], "--waypoints is given an empty value"),
+    (["--current="], "--current is given an empty value"),
+    (["--current-profile="], "--current-profile is given an empty value"),
+    (["--stop-time", "1e-9"], "the step 1 s is longer than the mission's 1e-09 s"),
 ])
 def test_guidance_options_without_their_route_or_mode_are_refused(tmp_path, args, said):
-    extra = [] if "of a route" in said else ["--waypoints", tmp_path / "ok.csv"]
+    extra = [] if "of a route" in said or "--waypoints=" in args else ["--waypoints", tmp_path / "ok.csv"]
     (tmp_path / "ok.csv").write_text("north,east\n0,0\n0,100\n")
     run = run_cli(*args, *extra, "--output-dir", tmp_path / "out")
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and said in run.stderr, run.stderr

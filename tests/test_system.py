@@ -156,6 +156,15 @@ def engine_system(fmu):
     return system.fly_engine(DURATION)
 
 
+def test_ecos_refuses_a_system_the_engine_refuses(fmu, tmp_path):
+    """ecospy reports no FMU's refusal: a controller that refused its parameters flew on as a dead one (the
+    glider diving at 2.2 kg for ever). fly_ecos refuses such a system as the engine does, with the FMU's reason."""
+    from harness.errors import FlightError
+    bad = system.with_parameters(system.MISSION_SSP, {"controller": {"waypoint_count": 1.5}}, tmp_path / "bad.ssp")
+    with pytest.raises(FlightError, match=r"waypoint_count must be a whole number \(got 1.5\)"):
+        system.fly_ecos(100, ssp=bad)
+
+
 def test_the_engine_flies_the_ssp_system_as_ecos_does(harness_flights, engine_system):
     """The harness's own master, wired from the SSD, connectors from the FMUs' initialization: the coupled
     loop and Ecos bit for bit, the command included."""
