@@ -139,7 +139,7 @@ def test_a_waypoint_mission_sweep_records_failed_and_unfinished_missions(fmu, tm
         assert r["waypoints_reached"] == "1" and float(r["time_to_waypoint_1"]) < 1500
         assert r["time_to_waypoint_2"] == "nan"
     assert (out / "trade_offs.png").stat().st_size > 10000
-    sinking = two_waypoints().run(0, {"light": 2.4})
+    sinking = two_waypoints().run(0, {"heavy": 2.5, "light": 2.4})  # both too heavy to climb
     assert sinking["status"] == "failed" and "deeper than any ocean" in sinking["error"]
 
 

@@ -379,8 +379,8 @@ FmuStatus model_exit_initialization(Model *m, const char *function) {
         return FMU_ERROR;
     }
     if (!(v[VR_heavy_mass] > v[VR_light_mass])) {
-        LOG_ERROR_MSG(m, "%s: heavy_mass %g kg must be more than light_mass %g kg (else the glider never dives)",
-                      function, v[VR_heavy_mass], v[VR_light_mass]);
+        LOG_ERROR_MSG(m, "%s: heavy_mass %g kg must be more than light_mass %g kg (the dives' command heavier than "
+                         "the climbs')", function, v[VR_heavy_mass], v[VR_light_mass]);
         return FMU_ERROR;
     }
     if (!(v[VR_heading_gain] >= 0.0) || !(v[VR_heading_igain] >= 0.0)) {
