@@ -156,6 +156,16 @@ def engine_system(fmu):
     return system.fly_engine(DURATION)
 
 
+def test_a_held_heading_is_commanded_as_a_compass_heading(fmu):
+    """heading_setpoint -1 rad is the compass heading 2 pi - 1 (heading_command in [0, 2 pi), as the waypoints'
+    courses; found by fuzzing: it gave -1), and steers as that heading does."""
+    runs = [simulate_fmu(str(CONTROLLER), stop_time=20, output_interval=1, output=["heading_command", "rudder_command"],
+                         start_values=dict(heading_hold=1, heading_setpoint=setpoint))
+            for setpoint in (-1.0, 2 * np.pi - 1.0)]
+    assert runs[0]["heading_command"][-1] == pytest.approx(2 * np.pi - 1.0, abs=1e-15)
+    np.testing.assert_array_equal(runs[0]["rudder_command"], runs[1]["rudder_command"])
+
+
 def test_ecos_refuses_a_system_the_engine_refuses(fmu, tmp_path):
     """ecospy reports no FMU's refusal: a controller that refused its parameters flew on as a dead one (the
     glider diving at 2.2 kg for ever). fly_ecos refuses such a system as the engine does, with the FMU's reason."""

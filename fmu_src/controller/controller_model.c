@@ -285,7 +285,9 @@ static void steer(Model *m, double h) {
     const double *v = m->values;
     double target = 0.0;
     if (steering(m)) {
-        m->heading_command = waypoint_count(m) > 0 ? course_to_waypoint(m) : v[VR_heading_setpoint];
+        /* the setpoint as a compass heading in [0, 2 pi), as the waypoints' courses are */
+        double setpoint = wrap_pi(v[VR_heading_setpoint]);
+        m->heading_command = waypoint_count(m) > 0 ? course_to_waypoint(m) : setpoint < 0.0 ? setpoint + 2.0 * PI : setpoint;
         target = autopilot(m, h);
     } else {
         m->integral = m->hardover_time = 0.0;
