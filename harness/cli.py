@@ -839,7 +839,9 @@ class Parser(argparse.ArgumentParser):
         self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message):
-        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+        # named as every other refusal names the command (harness fly: ...), not by the interpreter's invocation
+        name = " ".join(self.prog.split()[2:]) if self.prog.startswith("python -m ") else self.prog
+        self.exit(2, f"{name}: {message} (see {self.prog} --help)\n")
 
 
 def build_parser(prog="python -m harness"):

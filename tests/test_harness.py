@@ -176,3 +176,12 @@ def test_csv_schedule_steps_and_holds(tmp_path):
     assert schedule(10) == 2.0  # two rows at one time: a step, the later row wins
     assert schedule(15) == pytest.approx(1.25)
     assert schedule(99) == 0.5
+
+
+def test_a_usage_error_names_the_command_as_every_refusal_does(fmu):
+    """argparse's refusals began with the interpreter's invocation (python -m harness mission: ...), the
+    harness's own with the command (harness mission: ...); both name the command now."""
+    for args, own in ((["mission", "--lookahead", "x"], "harness mission: argument --lookahead"),
+                      (["fly", "--stop-time", "-1"], "harness fly: argument --stop-time")):
+        run = harness(*args)
+        assert run.returncode == 2 and run.stderr.startswith(own), run.stderr
