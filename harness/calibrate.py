@@ -58,6 +58,10 @@ DEFAULT_LATERAL = ("K_MY_delta", "K_MY", "fin_offset", "K_MR", "K_MR_delta", "ro
                    "attitude_misalignment")
 LATERAL_OPTIONAL = ("K_MR", "K_MY", "K_MR_delta", "K_MY_alpha")
 ROLL_PARAMETERS = ("K_MR", "K_MR_delta", "K_MR_alpha", "K_P", "K_P_linear", "roll_offset", "attitude_misalignment")
+# What a held parameter means for the others: their values and standard errors are those of the fit with it held
+# (FMU-flown recordings: K_MR held at a start of 3.25 against a true 7.5 left K_MR_delta 10 of its standard errors
+# off, and with no roll record K_MY 200; docs/real-gliders.md)
+HELD_CAVEAT = "; the other values and their standard errors are as good as this value"
 RUDDER_PARAMETERS = ("K_MY_delta", "K_delta", "K_MR_delta", "fin_offset")  # seen only through a recorded fin
 # Fitting the first scales the others by the same factor: the rudder's side force and roll moment are its lift
 # at its arm and height, which the yaw moment's fit does not change (unless they are fitted themselves).
@@ -183,8 +187,10 @@ def calibrate(recs, fit=None, train=None, params=None, fmu=None, max_flights=MAX
     longitudinal = tuple(n for n in fit if n not in LATERAL) if chosen else default_fit(recs, masks)
     sideways = tuple(n for n in fit if n in LATERAL) if chosen else ()
     lateral_chosen = bool(sideways)
+    left_out = ()  # the default lateral set's names a recording cannot determine (no roll or no fin record)
     if lateral and not sideways:
         sideways = default_lateral(recs)
+        left_out = tuple(n for n in DEFAULT_LATERAL if n not in sideways)
     if sideways:
         check_lateral_recordings(recs, sideways)
     base = glider(base=vehicle)
@@ -219,6 +225,10 @@ def calibrate(recs, fit=None, train=None, params=None, fmu=None, max_flights=MAX
         if sideways:
             fitted, side = _stage(recs, masks, sideways, fitted, replayer, flights, max_flights, progress,
                                   LATERAL_STAGE, lateral_chosen, allow_degenerate)
+            for name in (n for n in left_out if n not in side.get("scaled_with_the_rudder", {})):  # (those: one rudder)
+                record = "roll" if name in ROLL_PARAMETERS else "fin"
+                side.setdefault("held", {})[name] = (f"held at its start {fitted[name]:.6g}: no {record} record to fit it "
+                                                     f"on{HELD_CAVEAT}")
             if report is None:
                 report = side
                 report["longitudinal"] = "held at the start (only lateral parameters were asked for)"
@@ -274,7 +284,7 @@ def _stage(recs, masks, fit, start, replayer, flights, max_flights, progress, st
             held[optional[0]] = d.line
             fit = tuple(name for name in fit if name != optional[0])
     if held:
-        report["held"] = {name: f"held at its start {start[name]:.6g}: {why}" for name, why in held.items()}
+        report["held"] = {name: f"held at its start {start[name]:.6g}: {why}{HELD_CAVEAT}" for name, why in held.items()}
     return fitted, report
 
 

@@ -772,6 +772,22 @@ def test_the_default_lateral_set_is_what_the_recording_steers_and_records(short)
         calibrate(replace(short, heading=None), ("K_MY",), params=glider())
 
 
+def test_what_the_lateral_fit_holds_is_said_with_what_it_means(short):
+    """With no roll record the default lateral set leaves the roll's parameters at their start, and the report
+    says so, and that the other values are as good as those (flown by the FMU with a true K_MR of 7.5 and the
+    vehicle's 3.25 held, K_MY came out 16 % off at 200 of its standard errors: docs/real-gliders.md)."""
+    from harness.calibrate import HELD_CAVEAT
+    start = glider()
+    fitted, report = calibrate(replace(short, roll=None), None, params=start, lateral=True)
+    held = report["lateral"]["held"]
+    assert {"K_MR", "roll_offset", "attitude_misalignment"} <= set(held), held
+    assert "K_MR_delta" in report["lateral"]["scaled_with_the_rudder"]  # the one rudder's, said so
+    for name, text in held.items():
+        assert text.startswith(f"held at its start {start[name]:.6g}") and text.endswith(HELD_CAVEAT), text
+        assert fitted[name] == start[name]
+    assert "no roll record" in held["K_MR"]
+
+
 def test_a_recording_without_a_fin_replays_with_the_rudder_at_0_and_says_so_in_one_line(amadeus, tmp_path):
     path = tmp_path / "no-fin.csv"
     write_csv(path, replace(amadeus.part(amadeus.time <= 1300.0), fin=None, battery_roll=None, navigation=None))
