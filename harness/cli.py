@@ -828,12 +828,28 @@ register(Subcommand("golden", "regenerate tests/data/golden_paper.csv from the c
                     golden_arguments, cmd_golden))
 
 
+class _Once(argparse._StoreAction):
+    """An option that takes one value, given once: twice is ambiguous (argparse keeps the last without a word),
+    and refused as --param NAME given twice is."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        seen = namespace.__dict__.setdefault("_options_given", set())
+        if self.dest in seen:
+            parser.error(f"argument {'/'.join(self.option_strings)}: given twice: give it once")
+        seen.add(self.dest)
+        super().__call__(parser, namespace, values, option_string)
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse, with its errors in one line and no abbreviations (--stop is not --stop-time)."""
+    """argparse, with its errors in one line and no abbreviations (--stop is not --stop-time); an option of one
+    value refused when given twice."""
 
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
+        # every plain option, in argument groups too (they share this registry), stores once
+        self.register("action", None, _Once)
+        self.register("action", "store", _Once)
         # a negative number in any form is a value, not an option: argparse's own rule takes -1 and -.5 but not
         # -1e-3, and `--rudder -1e-3` was refused as "expected one argument"
         self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")

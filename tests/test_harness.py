@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from conftest import REPO, harness
+from conftest import REPO, harness, one_line_error
 from harness import results as results_io
 from harness.cli import GOLDEN
 
@@ -185,3 +185,14 @@ def test_a_usage_error_names_the_command_as_every_refusal_does(fmu):
                       (["fly", "--stop-time", "-1"], "harness fly: argument --stop-time")):
         run = harness(*args)
         assert run.returncode == 2 and run.stderr.startswith(own), run.stderr
+
+
+def test_an_option_of_one_value_given_twice_is_refused(fmu):
+    """argparse keeps the last of a repeated option without a word (trim --ballast-mass 2.2 --ballast-mass 1.0
+    trimmed 1 kg; found by fuzzing); the harness refuses it, as it refuses --param NAME given twice. Options that
+    gather (--param, --vary) still repeat."""
+    for args in (["trim", "--ballast-mass", "2.2", "--ballast-mass", "1.0"], ["fly", "--rudder", "10", "--rudder", "12"],
+                 ["fly", "--dive-hold", "10", "--dive-hold", "20"]):
+        one_line_error(harness(*args), 2, f"argument {args[3]}: given twice: give it once")
+    run = harness("trim", "--ballast-mass", "2.2", "--param", "K_D0=8", "--param", "K_D=20")
+    assert run.returncode == 0, run.stderr
