@@ -615,13 +615,17 @@ def cmd_trim(args):
 def report_spiral(ballast_mass, rudder, roll, params, fmu):
     """trim --rudder / --battery-roll: the steady spiral (harness.spiral, apart from the C code) and its stability
     (the FMU linearized about it)."""
-    from .spiral import steady_spiral
+    from .spiral import ASYMMETRY, steady_spiral
     from .trim import linearization_depth, spiral_stability
     spiral = steady_spiral(ballast_mass, rudder, roll, params, fmu)
     stability = spiral_stability(spiral, params, fmu)
     p = {**parameter_defaults(), **params}
+    # a rudder, or a roll of a battery off the long axis, turns the glider however little; below what the
+    # balances resolve (1e-11) the glide in the plane is their root, and that is what is said then
+    inert = rudder == 0 and (roll == 0 or p["battery_mass"] * p["battery_z"] == 0) and not any(p[n] for n in ASYMMETRY)
     way = ("turning to starboard" if spiral.turn_rate > 0 else "turning to port" if spiral.turn_rate < 0 else
-           "no turn: the commands move nothing that turns it, the glide in the plane")
+           "no turn: the commands move nothing that turns it, the glide in the plane" if inert else
+           "no turn the balances resolve: a turn this small leaves them within 1e-11 in the plane")
     print(f"{'stable' if stability.stable else 'UNSTABLE'} steady spiral ({_describe_kind(spiral)}, {way}) at "
           f"ballast_mass = {number(ballast_mass)} kg, rudder {_degrees(rudder)}, battery roll {_degrees(roll)}:")
     print(f"  speed             {spiral.speed:.6f} m/s (through the water)")

@@ -329,6 +329,15 @@ def test_trim_says_no_turn_when_the_commands_move_nothing_that_turns(fmu):
         assert printed(run.stdout, label) == printed(plane.stdout, label), label
 
 
+def test_trim_does_not_say_a_rudder_turns_nothing(fmu):
+    """A rudder of 1e-10 deg turns the glider at some 1e-13 rad/s, below what the balances resolve: trim says that,
+    not that the commands move nothing (found by fuzzing)."""
+    run = harness("trim", "--ballast-mass", 2.2, "--rudder=1e-10")
+    assert run.returncode == 0, run.stderr
+    first = run.stdout.splitlines()[0]
+    assert "no turn the balances resolve" in first and "move nothing" not in first
+
+
 def test_trim_of_a_spiral_is_the_same_with_either_fmi_version(fmu):
     runs = [harness("trim", "--ballast-mass", 0.56, "--rudder", -12, "--fmi", fmi) for fmi in (2, 3)]
     assert runs[0].returncode == 0 and runs[0].stdout == runs[1].stdout, (runs[0].stderr, runs[1].stderr)
