@@ -255,6 +255,40 @@ def test_a_flight_stopped_with_the_flow_from_abeam_says_so(fmu):
                for m in messages), messages
 
 
+def test_a_ramp_set_again_at_every_point_flies_as_the_ramp_set_once(fmu, tmp_path):
+    """Found by a helper's flights: a master that sets a rudder ramp's value and rate again at every communication
+    point (as masters do; the value its ramp already had, to rounding) made the turn take 438 integrator steps
+    in 500 s instead of 255: the rebased ramp left the last call's rates and this call's in their last bits apart,
+    which made the track's unknowns look active to the Jacobian's pattern and ended their quadrature. Now both take
+    the same steps and fly the same turn to the tolerance."""
+    folder = extract(str(fmu), str(tmp_path / "fmu"))
+    md = read_model_description(str(tmp_path / "fmu" / "modelDescription.xml"))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    names = ("integrator_steps", "x", "y", "yaw")
+
+    def fly(again):
+        s = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier="Glider", instanceName="again")
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr["rudder_angle"]], [-0.3])
+        s.exitInitializationMode()
+        s.setRealInputDerivatives([vr["rudder_angle"]], [1], [0.001])
+        for t in range(500):
+            if again:
+                s.setReal([vr["rudder_angle"]], [-0.3 + 0.001 * t])
+                s.setRealInputDerivatives([vr["rudder_angle"]], [1], [0.001])
+            s.doStep(float(t), 1.0)
+        out = dict(zip(names, s.getReal([vr[n] for n in names])))
+        s.terminate()
+        s.freeInstance()
+        return out
+
+    once, again = fly(False), fly(True)
+    assert again["integrator_steps"] == once["integrator_steps"], (once, again)
+    assert abs(once["yaw"]) > 0.5 and all(abs(once[n] - again[n]) < 1e-6 for n in ("x", "y", "yaw")), (once, again)
+
+
 def test_a_kink_just_ahead_while_the_handover_damps_does_not_stop_the_flight(fmu):
     """Found by random flights: the battery roll and the rudder commanded beyond their limits and ramping
     (clamped, each a kink ahead), on a stiff, roll-unstable glider at a loose tolerance. A step cut short to land

@@ -231,12 +231,22 @@ static double dopri5_step(OdeSolver *s, int n, OdeRhs f, void *ctx, double t, do
 /* The call's unknowns' columns and rows (n: all, or the subspace's; the others multiply exact zeros). */
 static void forward_jacobian(OdeSolver *s, int n, int lateral, OdeRhs f, void *ctx, double t, const double *y,
                              const double *f0) {
-    double yp[ODE_DIM], fp[ODE_DIM], fm[ODE_DIM];
+    /* Which rates move with which unknowns is read off f at the point itself, evaluated afresh: f0 may be the
+     * last call's, and a master that sets an input again at each point (the value its ramp already had, to
+     * rounding) rebases the input's ramp, so that f0 and the perturbed rates differ in their last bits even
+     * where no rate depends on the unknown. Those bits made passive unknowns active and ended the quadrature:
+     * a 500 s turn with its rudder ramp set again at every point took 438 steps instead of 255. The values
+     * stay those from f0 (a W-method takes any Jacobian): a flight whose f0 is this f flies as before, to the bit. */
+    double yp[ODE_DIM], fp[ODE_DIM], fm[ODE_DIM], f_here[ODE_DIM];
+    signed char moves[ODE_DIM][ODE_DIM];
+    f(ctx, s->side, t, y, f_here);
+    s->rhs_evals++;
     memcpy(yp, y, sizeof yp);
     for (int j = 0; j < n; j++) {
         double delta = sqrt(DBL_EPSILON) * fmax(fabs(y[j]), 1.0);
         yp[j] = y[j] + delta;
         f(ctx, s->side, t, yp, fp);
+        for (int i = 0; i < n; i++) moves[i][j] = fp[i] != f_here[i];
         if (ODE_CENTRAL_DIFFERENCE(j)) {
             yp[j] = y[j] - delta;
             f(ctx, s->side, t, yp, fm);
@@ -258,8 +268,8 @@ static void forward_jacobian(OdeSolver *s, int n, int lateral, OdeRhs f, void *c
     for (int j = 0; j < n; j++) {
         int zero = 1, own = 1;
         for (int i = 0; i < n; i++) {
-            if (s->jacobian[i][j] != 0.0) zero = 0;
-            if (i != j && s->jacobian[j][i] != 0.0) own = 0;
+            if (moves[i][j]) zero = 0;
+            if (i != j && moves[j][i]) own = 0;
         }
         if (zero) s->w_passive[n_passive++] = (signed char)j;
         else if (own) self_only[n_self_only++] = (signed char)j;
@@ -282,7 +292,7 @@ static void forward_jacobian(OdeSolver *s, int n, int lateral, OdeRhs f, void *c
         for (int j = 0; j < n; j++) {
             int only = !s->quadrature[j];
             for (int i = 0; i < n && only; i++)
-                if (s->jacobian[i][j] != 0.0 && (i == j || !s->quadrature[i])) only = 0;
+                if (moves[i][j] && (i == j || !s->quadrature[i])) only = 0;
             if (only) s->quadrature[j] = 1, changed = 1;
         }
     }
@@ -291,7 +301,7 @@ static void forward_jacobian(OdeSolver *s, int n, int lateral, OdeRhs f, void *c
             if (!s->quadrature[i]) continue;
             int level = 1;
             for (int j = 0; j < n; j++)
-                if (s->quadrature[j] && s->jacobian[i][j] != 0.0 && s->quadrature[j] + 1 > level) level = s->quadrature[j] + 1;
+                if (s->quadrature[j] && moves[i][j] && s->quadrature[j] + 1 > level) level = s->quadrature[j] + 1;
             s->quadrature[i] = (signed char)level;
             if (level > s->quadrature_sweeps) s->quadrature_sweeps = level;
         }
