@@ -2,6 +2,7 @@
 against them under Wine: every conformance case passes, the controller's checks pass, and the paper's
 saw-tooth flown by the DLL equals the Linux binary's."""
 
+import json
 import os
 import re
 import shutil
@@ -137,21 +138,30 @@ def test_the_controller_checks_pass_under_wine(wine, drivers):
     assert "1 passed, 0 failed" in result.stdout
 
 
-def test_the_dll_flies_the_linux_binarys_saw_tooth_under_wine(wine, drivers, tmp_path):
+@pytest.mark.parametrize("manoeuvre", ["off", "on"])
+def test_the_dll_flies_the_linux_binarys_saw_tooth_under_wine(wine, drivers, tmp_path, manoeuvre):
+    """In the plane, and out of it (bench/c_driver.c's manoeuvre: the rudder, the battery roll and a cross current):
+    the same track to 1e-9 m (the C runtimes' atan, hypot, pow, sin and cos differ by an ulp or so: 2e-12 m and
+    7.6e-12 m measured), and out of the plane the same integrator steps and evaluations."""
     linux_driver = tmp_path / "c_driver"
     subprocess.run(["cc", "-std=c99", "-O2", "-D_POSIX_C_SOURCE=200809L", "-I", FMI_HEADERS, "-I",
                     str(GLIDER / "sources"), str(REPO / "bench/c_driver.c"), "-o", str(linux_driver), "-ldl", "-lm"],
                    check=True)
-    flight = ["--stop-time", "2000", "--repeat", "1", "--trajectory"]
-    subprocess.run([str(linux_driver), GLIDER / "binaries/linux64/Glider.so", *flight, tmp_path / "linux.csv"],
-                   check=True, capture_output=True)
+    flight = ["--stop-time", "2000", "--repeat", "1", "--manoeuvre", manoeuvre, "--trajectory"]
+    on_linux = subprocess.run([str(linux_driver), GLIDER / "binaries/linux64/Glider.so", *flight, tmp_path / "linux.csv"],
+                              check=True, capture_output=True, text=True)
     result = wine(drivers["bench"], windows_path(GLIDER / "binaries/win64/Glider.dll"), *flight,
                   windows_path(tmp_path / "windows.csv"))
     assert result.returncode == 0, result.stdout + result.stderr
+    if manoeuvre == "on":
+        counts = ("integrator_steps", "rhs_evaluations", "stiff_steps")
+        here, there = json.loads(on_linux.stdout), json.loads(result.stdout)
+        assert [here[c] for c in counts] == [there[c] for c in counts], (here, there)
     linux = np.loadtxt(tmp_path / "linux.csv", delimiter=",", skiprows=1)
     windows = np.loadtxt(tmp_path / "windows.csv", delimiter=",", skiprows=1)
     assert linux.shape == windows.shape == (2001, 4)  # time, x, y, z
     assert np.ptp(linux[:, 3]) > 20  # a real saw-tooth: four dives and climbs of tens of metres
+    assert (np.ptp(linux[:, 2]) > 100) == (manoeuvre == "on")  # out of the plane: carried across its heading
     np.testing.assert_array_equal(windows[:, 0], linux[:, 0])
     np.testing.assert_allclose(windows[:, 1:], linux[:, 1:], rtol=0, atol=1e-9)
 
