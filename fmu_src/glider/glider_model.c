@@ -332,35 +332,24 @@ static int stays_in_plane(const Model *m) {
            glider_in_plane(&m->params, m->core.state, &in);
 }
 
-/* Why a flight stopped at the vertical attitude, where the integrator cannot go on. */
+/* Why a flight stopped, where its state says it:
+ * - at the vertical attitude: within 1e-3 of cos(theta) = 0 with roll or yaw motion, the Euler angle rates grow
+ *   without bound;
+ * - with the flow from abeam (within 1e-6 of the body's e2): the lift's and the side force's directions in the
+ *   plane of symmetry, (W, 0, -U) / V_uw, turn by 180 deg as the flow crosses e2, and an integrator chatters on
+ *   that discontinuity until its steps run out. */
 static const char *const VERTICAL = "pitch reached the vertical (|theta| = 90 deg) with roll or yaw motion, where "
                                     "roll-pitch-yaw angles are singular";
-
-/* The state within 1e-3 of cos(theta) = 0 with roll or yaw motion: an integrator that stops there
- * stopped because the Euler angle rates grow without bound. */
-static int at_the_vertical(const Model *m) {
-    GliderPoint pt;
-    GliderInputs in = inputs_at(m, m->core.time);
-    glider_evaluate(&m->params, m->core.state, &in, &pt);
-    return glider_attitude_singular(&pt, 1e-3);
-}
-
-/* Why a flight stopped with the flow from abeam, and whether it is so (the flow within 1e-6 of the body's
- * e2): there the lift's and the side force's directions in the plane of symmetry, (W, 0, -U) / V_uw, turn
- * by 180 deg as the flow crosses e2, and an integrator chatters on that discontinuity until its steps run out. */
 static const char *const ABEAM = "the flow came from abeam (side-slip +-90 deg, U = W = 0), where the lift's direction "
                                  "in the plane of symmetry is undefined and the forces jump";
 
-static int flow_abeam(const Model *m) {
+static const char *why_stopped(const Model *m, const char *otherwise) {
     GliderPoint pt;
     GliderInputs in = inputs_at(m, m->core.time);
     glider_evaluate(&m->params, m->core.state, &in, &pt);
-    return pt.speed > 0.0 && pt.speed_uw <= 1e-6 * pt.speed;
-}
-
-/* What stopped an integration that did not reach its end, where the attitude or the flow says it. */
-static const char *why_stopped(const Model *m, const char *otherwise) {
-    return at_the_vertical(m) ? VERTICAL : flow_abeam(m) ? ABEAM : otherwise;
+    if (glider_attitude_singular(&pt, 1e-3)) return VERTICAL;
+    if (pt.speed > 0.0 && pt.speed_uw <= 1e-6 * pt.speed) return ABEAM;
+    return otherwise;
 }
 
 /* A value the model cannot give at these states (finite states far outside the model's range):
